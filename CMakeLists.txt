@@ -32,6 +32,7 @@ add_library(gearquad
   src/job.cpp
   src/decomposition.cpp
   src/seeds.cpp
+  src/mesh.cpp
   src/base_mesh.cpp
   src/mesh_checks.cpp
   src/refinement.cpp

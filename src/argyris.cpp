@@ -211,7 +211,7 @@ Mesh argyris_mesh(const Section& section, const Argyris_options& o0) {
     for (std::size_t k = 0; k < nt; ++k) if (gid[i][k] < 0) gid[i][k] = next++;
   }
   Mesh m;
-  Mesh_maps MM = mesh_maps(m);
+  Gear_maps MM = add_gear_maps(m);
   std::vector<Vec2> gpos(next);
   std::vector<Boundary_param> gb(next);
   std::vector<char> made(next, 0);

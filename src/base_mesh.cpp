@@ -130,20 +130,6 @@ Vec2 patch_point(const Decomposition& d, int patch, double xi, double eta) {
          (X00 * ((1 - xi) * (1 - eta)) + X10 * (xi * (1 - eta)) + X11 * (xi * eta) + X01 * ((1 - xi) * eta));
 }
 
-Mesh_maps mesh_maps(Mesh& m) {
-  Mesh_maps M;
-  M.logical = m.add_property_map<Vertex_index, Logical>("v:gq_logical").first;
-  M.boundary = m.add_property_map<Vertex_index, Boundary_param>("v:gq_boundary").first;
-  M.patch = m.add_property_map<Face_index, int>("f:gq_patch", -1).first;
-  M.tooth = m.add_property_map<Face_index, int>("f:gq_tooth", 0).first;
-  M.level = m.add_property_map<Face_index, int>("f:gq_level", 0).first;
-  M.transition = m.add_property_map<Face_index, int>("f:gq_transition", 0).first;
-  M.quality = m.add_property_map<Face_index, double>("f:gq_quality", 0.0).first;
-  M.corners = m.add_property_map<Face_index, Corner_logical>("f:gq_corners").first;
-  M.curve = m.add_property_map<Edge_index, Boundary_tag>("e:gq_curve").first;
-  return M;
-}
-
 Base_mesh make_base_mesh(const Section& section, const Seeding_options& options) {
   Base_mesh out;
   out.section = section;
@@ -180,7 +166,7 @@ Base_mesh make_base_mesh(const Section& section, const Seeding_options& options)
   Mesh& m = out.mesh;
   const std::size_t nf = T.quads.size() * N;
   // Maps first, then reserve, so that every property array is sized once (E = V + F - 1 for a disk).
-  Mesh_maps M = mesh_maps(m);
+  Gear_maps M = add_gear_maps(m);
   m.reserve(next, next + nf + 1, nf);
   std::vector<char> made(next, 0);
   std::vector<Vec2> gpos(next);

@@ -168,8 +168,8 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   // Sets: per tooth, per boundary curve (and per tooth and curve), rims, contact surfaces.
   for (int b = 0; b < 2; ++b) {
     const Model_body& B = m.body[b];
-    Mesh& mesh = const_cast<Mesh&>(B.mesh);
-    const Mesh_maps M = mesh_maps(mesh);
+    const Mesh& mesh = B.mesh;
+    const Gear_maps M = gear_maps(mesh, "write_inp");
     const std::string& G = B.name;
     std::map<int, std::vector<std::size_t>> by_tooth;
     for (Face_index f : mesh.faces()) by_tooth[M.tooth[f]].push_back(elem_id[b][f.idx()]);
@@ -229,8 +229,7 @@ std::string write_inp(const Fe_model& m, Dialect d) {
     o += "** rims tied to (REF, ROT): u - u_REF + (y - yc) ROT = 0, v - v_REF - (x - xc) ROT = 0\n*EQUATION\n";
     for (int b = 0; b < 2; ++b) {
       const Mesh& mesh = m.body[b].mesh;
-      Mesh& mm = const_cast<Mesh&>(mesh);
-      const Mesh_maps M = mesh_maps(mm);
+      const Gear_maps M = gear_maps(mesh, "write_inp");
       const Vec2 c = m.body[b].pose.centre;
       const std::size_t ref = b == 0 ? num.ref1 : num.ref2, rot = b == 0 ? num.rot1 : num.rot2;
       std::set<std::size_t> done;

@@ -113,8 +113,8 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir) {
   }
   // Pressure along the contact flank of gear 1's tooth in contact.
   const Contact_point& cp = m.contact.contacts.front();
-  Mesh& m1 = const_cast<Mesh&>(m.body[0].mesh);
-  const Mesh_maps M1 = mesh_maps(m1);
+  const Mesh& m1 = m.body[0].mesh;
+  const Gear_maps M1 = gear_maps(m1, "the results of gear 1");
   const double Lp = m.body[0].section.tooth.curve(Boundary_curve::right_profile).length();
   for (Vertex_index v : m1.vertices()) {
     const Boundary_param b = M1.boundary[v];
@@ -221,7 +221,7 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir) {
   }
   // Gear 2's reaction torque about O2 from the nodal forces of its rim.
   {
-    Mesh& m2 = const_cast<Mesh&>(m.body[1].mesh);
+    const Mesh& m2 = m.body[1].mesh;
     const Vec2 c = m.body[1].pose.centre;
     for (Vertex_index v : m2.vertices()) {
       const auto it = forces.find(id[1][v.idx()]);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <vector>
 
 namespace gearquad {
@@ -27,14 +28,27 @@ std::array<Vertex_index, 4> quad(const Mesh& m, Face_index f) {
   return q;
 }
 
-Mesh& mut(const Mesh& m) { return const_cast<Mesh&>(m); } // property lookups only
+// The gq_ maps of a mesh; a mesh from elsewhere is written as if it had the defaults (patch -1,
+// level 0, no boundary curves), from a copy, so that the caller's mesh is left as it is.
+struct Mapped {
+  std::optional<Mesh> copy;
+  const Mesh* mesh;
+  Gear_maps maps;
+  explicit Mapped(const Mesh& m) : mesh(&m) {
+    if (auto found = find_gear_maps(m)) { maps = *found; return; }
+    copy.emplace(m);
+    maps = add_gear_maps(*copy);
+    mesh = &*copy;
+  }
+};
 
 } // namespace
 
 std::string mesh_vtu(const Mesh& m) {
   std::size_t nv = 0;
   const auto num = vertex_numbers(m, nv);
-  const Mesh_maps M = mesh_maps(mut(m));
+  const Mapped mapped(m);
+  const Gear_maps& M = mapped.maps;
   std::string o;
   o.reserve(nv * 60 + m.number_of_faces() * 80);
   o += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
@@ -72,10 +86,13 @@ std::string mesh_vtu(const Mesh& m) {
     o += "</DataArray>\n";
   };
   real_array("quality", M.quality);
-  // The per-metric maps exist once compute_quality has run.
-  for (const char* name : {"oddy", "scaled_jacobian", "min_angle", "max_angle", "aspect_ratio"}) {
-    const auto pm = m.property_map<Face_index, double>(std::string("f:gq_") + name);
-    if (pm.second) real_array(name, pm.first);
+  // The per-metric maps exist once compute_quality has run; "oddy" repeats f_O under its own name.
+  if (const auto Q = find_quality_maps(m)) {
+    real_array("oddy", M.quality);
+    real_array("scaled_jacobian", Q->scaled_jacobian);
+    real_array("min_angle", Q->min_angle);
+    real_array("max_angle", Q->max_angle);
+    real_array("aspect_ratio", Q->aspect_ratio);
   }
   o += "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   return o;
@@ -84,7 +101,8 @@ std::string mesh_vtu(const Mesh& m) {
 std::string mesh_msh(const Mesh& m) {
   std::size_t nv = 0;
   const auto num = vertex_numbers(m, nv);
-  const Mesh_maps M = mesh_maps(mut(m));
+  const Mapped mapped(m);
+  const Gear_maps& M = mapped.maps;
   // Entities: surfaces per tooth, curves per (tooth, boundary curve).
   std::map<int, std::vector<Face_index>> faces_of;
   for (Face_index f : m.faces()) faces_of[M.tooth[f]].push_back(f);
@@ -175,7 +193,8 @@ std::string mesh_msh(const Mesh& m) {
 }
 
 std::string mesh_svg(const Mesh& m, const Svg_options& opt) {
-  const Mesh_maps M = mesh_maps(mut(m));
+  const Mapped mapped(m);
+  const Gear_maps& M = mapped.maps;
   std::vector<Vec2> pts;
   for (Vertex_index v : m.vertices()) pts.push_back({m.point(v).x(), m.point(v).y()});
   detail::Svg_canvas cv;

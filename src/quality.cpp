@@ -80,8 +80,7 @@ Quality_summary summarize_quality(const std::vector<std::array<Vec2, 4>>& quads,
 }
 
 Quality_summary compute_quality(Mesh& m) {
-  Mesh_maps M = mesh_maps(m);
-  auto oddy = m.add_property_map<Face_index, double>("f:gq_oddy", 0.0).first;
+  const Gear_maps M = add_gear_maps(m);
   auto sj = m.add_property_map<Face_index, double>("f:gq_scaled_jacobian", 0.0).first;
   auto amin = m.add_property_map<Face_index, double>("f:gq_min_angle", 0.0).first;
   auto amax = m.add_property_map<Face_index, double>("f:gq_max_angle", 0.0).first;
@@ -90,7 +89,6 @@ Quality_summary compute_quality(Mesh& m) {
   std::size_t i = 0;
   for (Face_index f : m.faces()) {
     const Quad_quality r = quad_quality(quads[i++]);
-    oddy[f] = r.oddy;
     M.quality[f] = r.oddy;
     sj[f] = r.scaled_jacobian;
     amin[f] = r.min_angle;

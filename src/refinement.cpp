@@ -153,7 +153,7 @@ private:
 struct Refiner {
   const Base_mesh& base;
   const Mesh& bm;
-  Mesh_maps bmaps;
+  Gear_maps bmaps;
   std::vector<Face_info> faces;
   std::vector<Cell> cells;
   std::vector<int> root;
@@ -166,7 +166,7 @@ struct Refiner {
   std::vector<double> tooth_cos, tooth_sin;
   std::unordered_map<int, int> tooth_slot;
 
-  explicit Refiner(const Base_mesh& b) : base(b), bm(b.mesh), bmaps(mesh_maps(const_cast<Mesh&>(b.mesh))) {
+  explicit Refiner(const Base_mesh& b) : base(b), bm(b.mesh), bmaps(gear_maps(b.mesh, "refine_locally")) {
     for (int k : base.section.indices) {
       tooth_slot[k] = static_cast<int>(tooth_cos.size());
       tooth_cos.push_back(std::cos(base.section.rotation(k)));
@@ -724,7 +724,7 @@ Refined_mesh refine_locally(const Base_mesh& base, const Refinement_options& o) 
   // Final elements, straight into the Surface_mesh: vertices are added when an element first
   // uses them (only nodes of final elements become vertices), element by element.
   Mesh& m = out.mesh;
-  Mesh_maps M = mesh_maps(m);
+  const Gear_maps M = add_gear_maps(m);
   std::size_t nfaces = 0, ntemplates = 0;
   for (int ci : leaves) {
     const int kind = choice[ci].kind;

@@ -88,7 +88,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   const auto t0 = std::chrono::steady_clock::now();
   if (o.sweeps < 0) throw Error("smoothing sweeps = " + std::to_string(o.sweeps) + ": must be zero or more");
   Smoothing_report rep;
-  Mesh_maps M = mesh_maps(m);
+  const Gear_maps M = gear_maps(m, "smooth_oddy");
   const std::size_t nv = m.number_of_vertices() + m.number_of_removed_vertices();
   std::vector<Vec2> pos(nv);
   for (Vertex_index v : m.vertices()) pos[v.idx()] = {m.point(v).x(), m.point(v).y()};

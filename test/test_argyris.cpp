@@ -26,7 +26,7 @@ TEST_CASE("argyris: a valid uniform structured mesh of the same section", "[argy
       const double per_tooth = static_cast<double>(m.number_of_faces()) / teeth;
       CHECK(per_tooth > 250);
       CHECK(per_tooth < 600);
-      Mesh_maps M = mesh_maps(m);
+      Gear_maps M = add_gear_maps(m);
       for (Vertex_index u : m.vertices()) {
         if (!m.is_border(u, false)) continue;
         const Boundary_param b = M.boundary[u];

@@ -19,7 +19,7 @@ Base_mesh mesh_of(const Rack_gear_params& p, int teeth, int nseg) {
 
 // Every boundary vertex lies on its tagged curve at its parameter t.
 void check_boundary_on_curves(Base_mesh& bm) {
-  Mesh_maps M = mesh_maps(bm.mesh);
+  Gear_maps M = add_gear_maps(bm.mesh);
   std::size_t on = 0;
   for (Vertex_index v : bm.mesh.vertices()) {
     if (!bm.mesh.is_border(v, false)) continue;
@@ -98,7 +98,7 @@ TEST_CASE("base mesh: the area converges to the exact section area as nseg grows
 
 TEST_CASE("base mesh: logical coordinates map back to the nodes", "[base_mesh]") {
   Base_mesh bm = mesh_of(gq_test::asymmetric_gear(), 3, 3);
-  Mesh_maps M = mesh_maps(bm.mesh);
+  Gear_maps M = add_gear_maps(bm.mesh);
   for (Vertex_index v : bm.mesh.vertices()) {
     const Logical l = M.logical[v];
     if (l.patch < 0) continue; // corner points P/Q

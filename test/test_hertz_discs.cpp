@@ -37,7 +37,7 @@ Model_body disc(const std::string& name, Vec2 centre, double angle) {
   body.section = make_section(t, 1);
   body.pose = {centre, angle};
   Mesh& m = body.mesh;
-  Mesh_maps M = mesh_maps(m);
+  Gear_maps M = add_gear_maps(m);
   std::vector<Vertex_index> v((nt + 1) * (nr + 1));
   for (int j = 0; j <= nr; ++j)
     for (int i = 0; i <= nt; ++i) {

@@ -47,7 +47,7 @@ void check_refined(const Base_mesh& base, Refined_mesh& rm, const std::vector<Re
   CHECK(v.inverted == 0);
   CHECK(v.boundary_loops == (base.section.full_gear ? 2 : 1));
   CHECK(v.euler_characteristic == (base.section.full_gear ? 0 : 1));
-  Mesh_maps M = mesh_maps(m);
+  Gear_maps M = add_gear_maps(m);
   // Levels: every element meeting an area has at least its level; 2:1 across shared points.
   for (Face_index f : m.faces())
     for (const auto& a : areas)

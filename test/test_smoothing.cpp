@@ -48,7 +48,7 @@ TEST_CASE("smoothing: sliding boundary nodes stay on their curves", "[smoothing]
   const double before = compute_quality(m).oddy_avg;
   const Smoothing_report r = smooth_oddy(m, run.base.section, so);
   CHECK(r.sliding_nodes > 50);
-  Mesh_maps M = mesh_maps(m);
+  Gear_maps M = add_gear_maps(m);
   std::size_t moved = 0;
   for (Vertex_index u : m.vertices()) {
     if (!m.is_border(u, false)) continue;
@@ -65,7 +65,7 @@ TEST_CASE("smoothing: sliding boundary nodes stay on their curves", "[smoothing]
 
 TEST_CASE("smoothing: a mesh of squares is left unchanged", "[smoothing]") {
   Mesh m;
-  mesh_maps(m);
+  add_gear_maps(m);
   const int n = 4;
   std::vector<Vertex_index> v;
   for (int j = 0; j <= n; ++j)

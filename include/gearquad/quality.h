@@ -53,7 +53,7 @@ Quality_summary summarize_quality(const std::vector<std::array<Vec2, 4>>& quads,
                                   std::size_t other = 0);
 
 /// Computes the metrics of every face, stores f_O in f:gq_quality and each metric in
-/// f:gq_oddy, f:gq_scaled_jacobian, f:gq_min_angle, f:gq_max_angle, f:gq_aspect_ratio,
+/// f:gq_scaled_jacobian, f:gq_min_angle, f:gq_max_angle, f:gq_aspect_ratio (mesh.h),
 /// and returns the summary.
 Quality_summary compute_quality(Mesh& mesh);
 

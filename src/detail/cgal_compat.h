@@ -1,0 +1,31 @@
+// Internal: the few CGAL calls whose signature changed between CGAL 5.5 and CGAL 6.
+//   Surface_mesh::property_map<I, T>(name) returns std::pair<map, bool> in CGAL 5 and
+//   std::optional<map> in CGAL 6; find_property hides the difference.
+#pragma once
+#include <CGAL/version_macros.h>
+
+#include <optional>
+#include <string>
+
+namespace gearquad::detail {
+
+template <class I, class T, class Surface_mesh>
+std::optional<typename Surface_mesh::template Property_map<I, T>> find_property(const Surface_mesh& m,
+                                                                               const std::string& name) {
+#if CGAL_VERSION_MAJOR >= 6
+  return m.template property_map<I, T>(name);
+#else
+  const auto found = m.template property_map<I, T>(name);
+  if (!found.second) return std::nullopt;
+  return found.first;
+#endif
+}
+
+template <class I, class T, class Surface_mesh>
+typename Surface_mesh::template Property_map<I, T> add_property(Surface_mesh& m, const std::string& name,
+                                                                const T& value = T()) {
+  // add_property_map returns (map, created) in both CGAL 5.5 and CGAL 6.
+  return m.template add_property_map<I, T>(name, value).first;
+}
+
+} // namespace gearquad::detail
