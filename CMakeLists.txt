@@ -35,7 +35,12 @@ add_library(gearquad
   src/mesh.cpp
   src/base_mesh.cpp
   src/mesh_checks.cpp
-  src/refinement.cpp
+  src/refinement/refine.cpp
+  src/refinement/level_fields.cpp
+  src/refinement/refiner.cpp
+  src/refinement/subdivision.cpp
+  src/refinement/transitions.cpp
+  src/refinement/assembly.cpp
   src/contact.cpp
   src/auto_areas.cpp
   src/pipeline.cpp
@@ -51,6 +56,7 @@ add_library(gearquad
   src/atomic_file.cpp
 )
 add_library(gearquad::gearquad ALIAS gearquad)
+target_include_directories(gearquad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(gearquad PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

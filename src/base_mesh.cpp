@@ -130,21 +130,34 @@ Vec2 patch_point(const Decomposition& d, int patch, double xi, double eta) {
          (X00 * ((1 - xi) * (1 - eta)) + X10 * (xi * (1 - eta)) + X11 * (xi * eta) + X01 * ((1 - xi) * eta));
 }
 
-Base_mesh make_base_mesh(const Section& section, const Seeding_options& options) {
-  Base_mesh out;
+Gear_model make_gear_model(const Section& section, const Seeding_options& options, Base_mesh_report* report) {
+  Gear_model out;
   out.section = section;
   auto t0 = Clock::now();
   out.decomposition = decompose_tooth(section.tooth);
-  out.report.seconds_decomposition = since(t0);
-  const Decomposition& d = out.decomposition;
+  const double t_decomposition = since(t0);
   t0 = Clock::now();
-  const bool shared = section.size() > 1;
-  out.seeds = seed_curves(d, options, shared);
-  out.report.seconds_seeding = since(t0);
-  const Seeds& s = out.seeds;
-  for (int c = 1; c <= 23; ++c) out.report.divisions[c] = s.n(c);
+  out.seeds = seed_curves(out.decomposition, options, section.size() > 1);
+  if (report) {
+    report->seconds_decomposition = t_decomposition;
+    report->seconds_seeding = since(t0);
+    for (int c = 1; c <= 23; ++c) report->divisions[c] = out.seeds.n(c);
+  }
+  return out;
+}
 
-  t0 = Clock::now();
+Base_mesh make_base_mesh(const Section& section, const Seeding_options& options) {
+  Base_mesh out;
+  static_cast<Gear_model&>(out) = make_gear_model(section, options, &out.report);
+  out.mesh = make_base_mesh(static_cast<const Gear_model&>(out), &out.report);
+  return out;
+}
+
+Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
+  const Section& section = model.section;
+  const Decomposition& d = model.decomposition;
+  const Seeds& s = model.seeds;
+  const auto t0 = Clock::now();
   const Tooth_template T = build_template(d, s);
   const int N = section.size();
   const std::size_t nt = T.pos.size();
@@ -163,7 +176,7 @@ Base_mesh make_base_mesh(const Section& section, const Seeding_options& options)
     for (std::size_t k = 0; k < nt; ++k)
       if (g[k] < 0) g[k] = next++;
   }
-  Mesh& m = out.mesh;
+  Mesh m;
   const std::size_t nf = T.quads.size() * N;
   // Maps first, then reserve, so that every property array is sized once (E = V + F - 1 for a disk).
   Gear_maps M = add_gear_maps(m);
@@ -230,13 +243,15 @@ Base_mesh make_base_mesh(const Section& section, const Seeding_options& options)
   }
   for (Vertex_index v : m.vertices())
     if (!m.is_border(v, false)) M.boundary[v] = {M.boundary[v].tooth, -1, 0.0};
-  out.report.seconds_meshing = since(t0);
-  out.report.nodes = m.number_of_vertices();
-  out.report.elements = m.number_of_faces();
-  std::size_t nb = 0;
-  for (Edge_index e : m.edges()) nb += m.is_border(e);
-  out.report.boundary_edges = nb;
-  return out;
+  if (report) {
+    report->seconds_meshing = since(t0);
+    report->nodes = m.number_of_vertices();
+    report->elements = m.number_of_faces();
+    std::size_t nb = 0;
+    for (Edge_index e : m.edges()) nb += m.is_border(e);
+    report->boundary_edges = nb;
+  }
+  return m;
 }
 
 } // namespace gearquad

@@ -17,17 +17,32 @@ struct Base_mesh_report {
   double seconds_decomposition = 0, seconds_seeding = 0, seconds_meshing = 0;
 };
 
-/// Everything later stages need: the section, its decomposition (the patch maps) and seeds.
-struct Base_mesh {
+/// The geometry model of a section, apart from any mesh (the role gmsh's GModel plays): the
+/// section, its tooth's decomposition into patches A-H (the patch maps) and the seeds of its
+/// curves. The base mesh is made from it, and the later stages take it with a mesh.
+struct Gear_model {
   Section section;
   Decomposition decomposition;
   Seeds seeds;
+};
+
+/// Decomposes the section's tooth (§2.1) and seeds its curves (§2.2). Throws Error when the
+/// decomposition or the seeds are invalid.
+Gear_model make_gear_model(const Section& section, const Seeding_options& options,
+                           Base_mesh_report* report = nullptr);
+
+/// Meshes every patch of every tooth of the model (§2.3) into one conformal mesh with the gq_
+/// maps (mesh.h). Throws Error when a patch folds.
+Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report = nullptr);
+
+/// A model with its base mesh (what make_base_mesh(section, options) returns); it is a
+/// Gear_model, so it can be passed wherever the model is asked for.
+struct Base_mesh : Gear_model {
   Mesh mesh;
   Base_mesh_report report;
 };
 
-/// Decomposes the section's tooth, seeds the curves and meshes every patch of every tooth.
-/// Throws Error when the decomposition or the seeds are invalid, or a patch folds.
+/// make_gear_model then make_base_mesh.
 Base_mesh make_base_mesh(const Section& section, const Seeding_options& options);
 
 /// The transfinite map of patch `patch` (0..7) of the tooth in its local frame:

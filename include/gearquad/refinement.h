@@ -12,9 +12,19 @@
 // edges fit neither template (odd cycles, non-manifold frontiers, overlaps) and refines a
 // coarser neighbour whenever a template would split its edge. The result is all-quad and
 // conformal.
+//
+// Where to refine is said by areas (circles, polygons) and by level fields: any callable that
+// takes a face's straight-edged quad (gear frame, mm, counter-clockwise) and returns the level
+// the face needs. Levels are absolute and accumulate: refining a refined mesh again starts from
+// its f:gq_level, and a face is split while its level is below what an area or field asks for.
+// Refine before smoothing: new nodes are placed by the patches' transfinite maps, which a
+// smoothed mesh's nodes no longer follow.
 #pragma once
 #include "gearquad/base_mesh.h"
 
+#include <CGAL/Polygon_2.h>
+
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,9 +40,23 @@ struct Refinement_area {
   std::string name;            ///< for reports ("RA1")
 };
 
+/// A circle area from CGAL types (the radius is the square root of the squared radius).
+Refinement_area circle_area(const Kernel::Circle_2& circle, int level, std::string name = "");
+Refinement_area circle_area(const Point_2& centre, double radius, int level, std::string name = "");
+/// A polygon area from a simple CGAL polygon (either orientation).
+Refinement_area polygon_area(const CGAL::Polygon_2<Kernel>& polygon, int level, std::string name = "");
+
+/// A level field: the level a face needs, from its quad (gear frame, mm, counter-clockwise).
+using Level_field = std::function<int(const std::array<Vec2, 4>& quad)>;
+/// The area's level where the quad meets the area (quad_meets_area), 0 elsewhere.
+Level_field level_field(const Refinement_area& area);
+/// The largest of the fields' levels.
+Level_field max_of(std::vector<Level_field> fields);
+
 struct Refinement_options {
-  std::vector<Refinement_area> areas;
-  int max_level = 16;          ///< levels above this are an error (19 at most)
+  std::vector<Refinement_area> areas;  ///< tested exactly, cheapest first (bounding boxes)
+  std::vector<Level_field> fields;     ///< further level fields (user callbacks, max_of, ...)
+  int max_level = 16;          ///< levels above this are an error (19 below the input mesh at most)
 };
 
 struct Refinement_report {
@@ -50,7 +74,13 @@ struct Refined_mesh {
   Refinement_report report;
 };
 
-/// Refines `base` inside the areas. Throws Error for an area with a bad level or shape.
+/// Refines `mesh`, a mesh of `model` made by make_base_mesh or refine_locally (it needs the gq_
+/// maps), where the areas and fields ask for it; `mesh` is left as it is. Throws Error for an
+/// area with a bad level or shape, a field that asks for more than max_level, or a mesh that is
+/// not the model's.
+Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Refinement_options& options);
+
+/// refine_locally(base, base.mesh, options).
 Refined_mesh refine_locally(const Base_mesh& base, const Refinement_options& options);
 
 /// True when the quad (straight edges) meets the area (exact predicates; a quad that straddles

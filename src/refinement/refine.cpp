@@ -1,0 +1,105 @@
+// The local refinement (refinement.h): inputs checked, then the phases in order: subdivision
+// and balance, transition templates, assembly (detail/refiner.h).
+#include "detail/refiner.h"
+#include "detail/exact.h"
+#include "gearquad/error.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace gearquad {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void check_areas(const Refinement_options& o) {
+  const int top = std::min(o.max_level, detail::max_depth - 1);
+  for (const auto& a : o.areas) {
+    if (a.level < 0 || a.level > top)
+      throw Error("refinement area " + a.name + ": level " + std::to_string(a.level) + " must be within 0.." +
+                  std::to_string(top));
+    if (a.kind == Refinement_area::Kind::circle) {
+      if (!std::isfinite(a.centre.x) || !std::isfinite(a.centre.y))
+        throw Error("refinement area " + a.name + ": the centre must be a finite point");
+      if (!(a.radius > 0.0) || !std::isfinite(a.radius))
+        throw Error("refinement area " + a.name + ": the radius must be positive and finite");
+    }
+    if (a.kind == Refinement_area::Kind::polygon) {
+      if (a.polygon.size() < 3) throw Error("refinement area " + a.name + ": a polygon needs at least 3 vertices");
+      for (const Vec2& p : a.polygon)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y))
+          throw Error("refinement area " + a.name + ": every polygon vertex must be a finite point");
+      if (detail::first_self_crossing(a.polygon).first >= 0)
+        throw Error("refinement area " + a.name + ": the polygon is not simple");
+    }
+  }
+}
+
+// A leaf is split when an area or a field asks for a level above its own. Areas are tried in
+// order with a bounding-box rejection before the exact test, and only those above the leaf's
+// level.
+detail::Split_test split_test(const Refinement_options& o) {
+  struct Box { double x0, y0, x1, y1; };
+  std::vector<Box> boxes;
+  for (const auto& a : o.areas) {
+    if (a.kind == Refinement_area::Kind::circle)
+      boxes.push_back({a.centre.x - a.radius, a.centre.y - a.radius, a.centre.x + a.radius, a.centre.y + a.radius});
+    else {
+      Box b{1e300, 1e300, -1e300, -1e300};
+      for (const auto& p : a.polygon) { b.x0 = std::min(b.x0, p.x); b.y0 = std::min(b.y0, p.y); b.x1 = std::max(b.x1, p.x); b.y1 = std::max(b.y1, p.y); }
+      boxes.push_back(b);
+    }
+  }
+  return [&o, boxes](const std::array<Vec2, 4>& q, int level) {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (const auto& p : q) { x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y); }
+    for (std::size_t a = 0; a < o.areas.size(); ++a) {
+      if (level >= o.areas[a].level) continue;
+      const Box& b = boxes[a];
+      const double m = 1e-9 * (1 + std::abs(b.x1) + std::abs(b.y1));
+      if (x1 < b.x0 - m || x0 > b.x1 + m || y1 < b.y0 - m || y0 > b.y1 + m) continue;
+      if (quad_meets_area(q, o.areas[a])) return true;
+    }
+    for (std::size_t f = 0; f < o.fields.size(); ++f) {
+      const int want = o.fields[f](q);
+      if (want > o.max_level)
+        throw Error("level field " + std::to_string(f) + " asks for level " + std::to_string(want) +
+                    " near (" + std::to_string(q[0].x) + ", " + std::to_string(q[0].y) + "), above max_level " +
+                    std::to_string(o.max_level));
+      if (want > level) return true;
+    }
+    return false;
+  };
+}
+
+} // namespace
+
+Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Refinement_options& o) {
+  const auto t0 = Clock::now();
+  check_areas(o);
+  for (std::size_t f = 0; f < o.fields.size(); ++f)
+    if (!o.fields[f]) throw Error("level field " + std::to_string(f) + " is empty");
+  detail::Refiner R(model, mesh);
+  // Capacity for deep refinement up front: reserved pages that are never touched cost nothing,
+  // while regrowing these arrays copies them and faults their pages twice.
+  const std::size_t nf = mesh.number_of_faces(), nv = mesh.number_of_vertices();
+  R.cells.reserve(32 * nf + 1024);
+  R.pos.reserve(32 * nv + 1024);
+  R.origin.reserve(32 * nv + 1024);
+  R.node_of = detail::Key_map(8 * nv);
+
+  Refined_mesh out;
+  out.report.balance_splits = R.subdivide(split_test(o));
+  std::vector<detail::Template_choice> choice;
+  const std::vector<int> leaves = detail::choose_templates(R, choice, out.report);
+  out.mesh = detail::assemble_refined_mesh(R, leaves, choice, out.report);
+  out.report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+Refined_mesh refine_locally(const Base_mesh& base, const Refinement_options& options) {
+  return refine_locally(base, base.mesh, options);
+}
+
+} // namespace gearquad

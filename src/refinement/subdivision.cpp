@@ -1,0 +1,81 @@
+// Phase 1 of the local refinement: quadtree subdivision where the areas and fields ask for it,
+// then strong 2:1 balance (paper §3.1).
+#include "detail/refiner.h"
+#include "gearquad/error.h"
+
+#include <deque>
+
+namespace gearquad::detail {
+
+void Refiner::split(int ci) {
+  corner_nodes(cells[ci]); // children inherit them, and the frontier test needs every split cell's nodes
+  const Cell c = cells[ci];
+  split_log.push_back(ci);
+  if (c.level + 1 >= max_depth)
+    throw Error("refinement deeper than " + std::to_string(max_depth - 1) + " levels below an element of the input mesh");
+  const int first = static_cast<int>(cells.size());
+  cells[ci].child = first;
+  const std::uint32_t i2 = c.i * 2, j2 = c.j * 2;
+  const int l = c.level + 1;
+  // Children share the parent's corners; their other corners are found once here.
+  const auto pn = c.nodes;
+  cells.push_back({c.face, l, i2, j2, -1, {pn[0], -1, -1, -1}});
+  cells.push_back({c.face, l, i2 + 1, j2, -1, {-1, pn[1], -1, -1}});
+  cells.push_back({c.face, l, i2 + 1, j2 + 1, -1, {-1, -1, pn[2], -1}});
+  cells.push_back({c.face, l, i2, j2 + 1, -1, {-1, -1, -1, pn[3]}});
+  const std::uint32_t s = ONE >> l, u0 = i2 * s, v0 = j2 * s;
+  for (const auto& uv : {std::array<std::uint32_t, 2>{u0 + s, v0}, {u0 + 2 * s, v0 + s}, {u0 + s, v0 + 2 * s}, {u0, v0 + s}})
+    node_of.prefetch(key_of(c.face, uv[0], uv[1]));
+  const int bottom = node(c.face, u0 + s, v0), right = node(c.face, u0 + 2 * s, v0 + s);
+  const int top = node(c.face, u0 + s, v0 + 2 * s), left = node(c.face, u0, v0 + s);
+  const int centre = centre_node(c.face, u0 + s, v0 + s);
+  cells[first].nodes = {pn[0], bottom, centre, left};
+  cells[first + 1].nodes = {bottom, pn[1], right, centre};
+  cells[first + 2].nodes = {centre, right, pn[2], top};
+  cells[first + 3].nodes = {left, centre, top, pn[3]};
+}
+
+std::size_t Refiner::subdivide(const Split_test& needs_split) {
+  std::deque<int> work;
+  for (std::size_t ci = 0; ci < cells.size(); ++ci) if (cells[ci].child < 0) work.push_back(static_cast<int>(ci));
+  while (!work.empty()) {
+    const int ci = work.front();
+    work.pop_front();
+    if (cells[ci].child >= 0) continue;
+    if (!needs_split(quad_of(cells[ci]), absolute_level(cells[ci]))) continue;
+    split(ci);
+    for (int k = 0; k < 4; ++k) work.push_back(cells[ci].child + k);
+  }
+  return balance();
+}
+
+// Strong 2:1 balance as a ripple over the cells split since the last call: the children of a
+// split cell P are one level deeper, so every leaf touching P must be at least as deep as P. A
+// leaf touching a child also touches P, and a coarser leaf touching P contains a corner of P (its
+// edge holds P's whole edge), so P's corners are the only places to look.
+std::size_t Refiner::balance() {
+  std::size_t splits = 0;
+  std::vector<int> touching;
+  for (; balanced_upto < split_log.size(); ++balanced_upto) {
+    const Cell c = cells[split_log[balanced_upto]];
+    if (c.level == 0) continue;
+    std::array<std::uint32_t, 4> U, V;
+    corners(c, U, V);
+    // The corner at the parent's centre is touched only by the parent's other children.
+    const int at_parent_centre = (c.i & 1) ? ((c.j & 1) ? 0 : 3) : ((c.j & 1) ? 1 : 2);
+    for (int k = 0; k < 4; ++k)
+      for (bool again = k != at_parent_centre; again;) { // a split leaf's children may still be too coarse here
+        again = false;
+        leaves_touching(c.face, U[k], V[k], touching);
+        for (int t : touching)
+          if (cells[t].level < c.level && cells[t].child < 0) { // split() appends t to the log
+            split(t);
+            ++splits;
+            again = true;
+          }
+      }
+  }
+  return splits;
+}
+
+} // namespace gearquad::detail

@@ -1,0 +1,221 @@
+// Phase 2 of the local refinement: hanging nodes removed with Schneiders' 2-refinement templates
+// (paper §3.2). For each frontier Gamma_lvl, from the coarsest up:
+//   frontier      the edges of depth-lvl leaves with finer leaves across (split edges), and the
+//                 graph of their end nodes;
+//   activation    transition nodes alternately active along Gamma (a BFS 2-colouring);
+//   transitions   the edges at each active corner split (coarser sides left to the closure);
+//   closure       any leaf whose split edges fit neither template gets more split edges; a split
+//                 that would put a node inside a coarser leaf's edge marks that leaf a conflict;
+//   choice        template 1 (two adjacent split edges) or 2 (all four) per leaf.
+// Conflicts are refined, the mesh balanced again, and the whole pass starts over.
+#include "detail/refiner.h"
+#include "gearquad/error.h"
+
+#include <algorithm>
+#include <deque>
+
+namespace gearquad::detail {
+namespace {
+
+constexpr int max_passes = 64;
+
+class Transition_pass {
+public:
+  Transition_pass(Refiner& r, std::vector<Template_choice>& choice, std::vector<int>& conflicts,
+                  std::vector<char>& in_conflict)
+      : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict) {}
+
+  /// Chooses the templates of the depth-lvl leaves L.
+  void run(const std::vector<int>& L) {
+    split_.clear();
+    colour_.clear();
+    gindex_.clear();
+    gkey_.clear();
+    gadj_.clear();
+    std::vector<int> touched = frontier(L);
+    if (split_.size() == 0) return;
+    activate();
+    transitions(L, touched);
+    closure(touched);
+    choose(L);
+  }
+
+private:
+  Refiner& r_;
+  std::vector<Template_choice>& choice_;
+  std::vector<int>& conflicts_;
+  std::vector<char>& in_conflict_;
+  Key_map split_{1024}, colour_{1024}, gindex_{1024}; // split edges by midpoint key; colours and graph index by node key
+  std::vector<Key> gkey_;
+  std::vector<std::vector<int>> gadj_;
+  // Across-edge relations only where a decision needs them (transition candidates), memoized.
+  Key_map across_memo_{1024};
+  std::vector<std::array<Across, 4>> across_store_;
+
+  const std::array<Across, 4>& across(int ci) {
+    const auto ins = across_memo_.insert(static_cast<Key>(ci), static_cast<int>(across_store_.size()));
+    if (ins.second) across_store_.push_back({r_.across(ci, 0), r_.across(ci, 1), r_.across(ci, 2), r_.across(ci, 3)});
+    return across_store_[*ins.first];
+  }
+  int graph_node(Key k) {
+    const auto ins = gindex_.insert(k, static_cast<int>(gkey_.size()));
+    if (ins.second) { gkey_.push_back(k); gadj_.emplace_back(); }
+    return *ins.first;
+  }
+  bool active(int ci, int corner) const {
+    const int* v = colour_.find(r_.corner_key(r_.cells[ci], corner));
+    return v && *v == 1;
+  }
+  std::array<bool, 4> split_edges(int ci, int& n) const {
+    std::array<bool, 4> sp;
+    n = 0;
+    for (int k = 0; k < 4; ++k) { sp[k] = split_.contains(r_.mid_key(r_.cells[ci], k)); n += sp[k]; }
+    return sp;
+  }
+
+  // Gamma_lvl: edges of depth-lvl leaves with finer leaves across. An edge has finer leaves
+  // across iff its midpoint is a node: only a split cell on the other side can have made it (it
+  // is no corner of this leaf or of its ancestors' children).
+  std::vector<int> frontier(const std::vector<int>& L) {
+    std::vector<int> touched;
+    for (int ci : L) {
+      bool t = false;
+      for (int k = 0; k < 4; ++k) {
+        if (!r_.node_of.contains(r_.mid_key(r_.cells[ci], k))) continue;
+        split_.insert(r_.mid_key(r_.cells[ci], k), 1);
+        const int p = graph_node(r_.corner_key(r_.cells[ci], k)), q = graph_node(r_.corner_key(r_.cells[ci], (k + 1) % 4));
+        gadj_[p].push_back(q);
+        gadj_[q].push_back(p);
+        t = true;
+      }
+      if (t) touched.push_back(ci);
+    }
+    return touched;
+  }
+
+  // Alternate activation: BFS 2-colouring in key order (deterministic).
+  void activate() {
+    std::vector<int> order(gkey_.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int x, int y) { return gkey_[x] < gkey_[y]; });
+    std::vector<int> col(gkey_.size(), -1);
+    for (int s0 : order) {
+      if (col[s0] >= 0) continue;
+      std::deque<int> q{s0};
+      col[s0] = 1;
+      while (!q.empty()) {
+        const int x = q.front();
+        q.pop_front();
+        auto nb = gadj_[x];
+        std::sort(nb.begin(), nb.end(), [&](int u, int w) { return gkey_[u] < gkey_[w]; });
+        for (int y : nb) if (col[y] < 0) { col[y] = 1 - col[x]; q.push_back(y); }
+      }
+    }
+    for (std::size_t i = 0; i < gkey_.size(); ++i) colour_.insert(gkey_[i], col[i]);
+  }
+
+  // Transition elements: depth-lvl leaves with a corner on Gamma; split the edges at their
+  // active corners (coarser sides are left to the closure).
+  void transitions(const std::vector<int>& L, std::vector<int>& touched) {
+    for (int ci : L)
+      for (int k = 0; k < 4; ++k) {
+        if (!active(ci, k)) continue;
+        bool any = false;
+        for (int e : {(k + 3) % 4, k}) {
+          if (across(ci)[e] == Across::coarser) continue;
+          split_.insert(r_.mid_key(r_.cells[ci], e), 1);
+          any = true;
+        }
+        if (any) touched.push_back(ci);
+      }
+  }
+
+  void add_edge(int ci, int e, std::deque<int>& work) {
+    const Key mk = r_.mid_key(r_.cells[ci], e);
+    if (split_.contains(mk)) return;
+    split_.insert(mk, 1);
+    if (across(ci)[e] == Across::coarser) {
+      // Splitting would put a node inside a coarser element's edge: refine that one.
+      const Cell& c = r_.cells[ci];
+      const auto mid = Refiner::edge_mid(c, e);
+      std::vector<int> t;
+      r_.leaves_touching(c.face, mid[0], mid[1], t);
+      for (int x : t) if (r_.cells[x].level < c.level && !in_conflict_[x]) { in_conflict_[x] = 1; conflicts_.push_back(x); }
+      return;
+    }
+    const int other = r_.same_level_across(ci, e);
+    if (other >= 0) work.push_back(other);
+  }
+
+  // Closure over the touched leaves and whatever the splits reach.
+  void closure(const std::vector<int>& touched) {
+    std::deque<int> work(touched.begin(), touched.end());
+    while (!work.empty()) {
+      const int ci = work.front();
+      work.pop_front();
+      int n = 0;
+      const auto sp = split_edges(ci, n);
+      if (n == 0 || n == 4) continue;
+      if (n == 2) {
+        bool adjacent = false;
+        for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) adjacent = true;
+        if (adjacent) continue;
+      }
+      if (n == 1) {
+        int e = 0;
+        for (int k = 0; k < 4; ++k) if (sp[k]) e = k;
+        // Template 1 at one end of the split edge: prefer the active end, then the end whose
+        // other edge lies on the boundary (no propagation), then one not facing a coarser leaf.
+        const int c0 = e, c1 = (e + 1) % 4;
+        const int other0 = (e + 3) % 4, other1 = (e + 1) % 4;
+        int pick;
+        if (active(ci, c0) != active(ci, c1)) pick = active(ci, c0) ? other0 : other1;
+        else if (across(ci)[other0] == Across::boundary) pick = other0;
+        else if (across(ci)[other1] == Across::boundary) pick = other1;
+        else if (across(ci)[other0] != Across::coarser) pick = other0;
+        else pick = other1;
+        add_edge(ci, pick, work);
+      } else {
+        for (int k = 0; k < 4; ++k) if (!sp[k]) add_edge(ci, k, work);
+      }
+      work.push_back(ci);
+    }
+  }
+
+  void choose(const std::vector<int>& L) {
+    for (int ci : L) {
+      int n = 0;
+      const auto sp = split_edges(ci, n);
+      Template_choice tc;
+      if (n == 4) tc.kind = 2;
+      else if (n == 2)
+        for (int k = 0; k < 4; ++k)
+          if (sp[k] && sp[(k + 1) % 4]) { tc.kind = 1; tc.corner = static_cast<std::uint8_t>((k + 1) % 4); }
+      choice_[ci] = tc;
+    }
+  }
+};
+
+} // namespace
+
+std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choice, Refinement_report& report) {
+  for (int pass = 0;; ++pass) {
+    if (pass > max_passes) throw Error("internal: hanging-node removal did not converge");
+    std::vector<int> leaves = r.leaves();
+    choice.assign(r.cells.size(), Template_choice{});
+    int max_level = 0;
+    for (int ci : leaves) max_level = std::max(max_level, r.cells[ci].level);
+    std::vector<std::vector<int>> by_level(max_level + 1);
+    for (int ci : leaves) by_level[r.cells[ci].level].push_back(ci);
+    std::vector<int> conflicts;
+    std::vector<char> in_conflict(r.cells.size(), 0);
+    Transition_pass frontier_pass(r, choice, conflicts, in_conflict);
+    for (int lvl = 0; lvl < max_level; ++lvl)
+      if (!by_level[lvl].empty()) frontier_pass.run(by_level[lvl]);
+    if (conflicts.empty()) return leaves;
+    for (int x : conflicts) if (r.cells[x].child < 0) { r.split(x); ++report.closure_splits; }
+    report.balance_splits += r.balance();
+  }
+}
+
+} // namespace gearquad::detail
