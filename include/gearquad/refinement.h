@@ -47,6 +47,9 @@ Refinement_area circle_area(const Point_2& centre, double radius, int level, std
 Refinement_area polygon_area(const CGAL::Polygon_2<Kernel>& polygon, int level, std::string name = "");
 
 /// A level field: the level a face needs, from its quad (gear frame, mm, counter-clockwise).
+/// Every leaf of the quadtree is tested with its own quad; the transition pieces made from a leaf
+/// keep its level, so a field should ask no more of a part of a quad than of the quad (as
+/// "meets an area" does) for its levels to hold on every final face.
 using Level_field = std::function<int(const std::array<Vec2, 4>& quad)>;
 /// The area's level where the quad meets the area (quad_meets_area), 0 elsewhere.
 Level_field level_field(const Refinement_area& area);
