@@ -1,5 +1,4 @@
 #include "gearquad/fe_model.h"
-#include "gearquad/argyris.h"
 #include "gearquad/error.h"
 
 #include <cctype>
@@ -51,60 +50,44 @@ bool is_rim(int c) {
 
 } // namespace
 
-Fe_model make_pair_model(const Job& job, const Model_options& o) {
-  if (job.gears.size() < 2 || !(job.centre_distance > 0.0))
-    throw Error("the job '" + job.path + "' describes no pair: give [gear2] and [pair] centre_distance");
-  if (!(job.torque > 0.0)) throw Error("job key 'pair.torque' must be positive (N m on gear 1)");
-  if (!(job.youngs_modulus > 0.0) || !(job.poisson_ratio > -1.0 && job.poisson_ratio < 0.5))
-    throw Error("job keys 'material.youngs_modulus' and 'material.poisson_ratio' must describe an elastic solid");
-  if (o.method != "proposed" && o.method != "argyris") throw Error("method '" + o.method + "': use proposed or argyris");
-  if (!(o.penalty > 0.0)) throw Error("the contact penalty stiffness must be positive");
-  if (!(o.overlap >= 0.0)) throw Error("the initial overlap must be zero or positive");
+Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result& contact, const Pair_data& data,
+                         const Model_options& o) {
+  if (!(data.centre_distance > 0.0) || !std::isfinite(data.centre_distance))
+    throw Error("the pair's centre distance must be positive (mm)");
+  if (!(data.torque > 0.0) || !std::isfinite(data.torque)) throw Error("the pair's torque must be positive (N m on gear 1)");
+  if (!(data.youngs_modulus > 0.0) || !std::isfinite(data.youngs_modulus) ||
+      !(data.poisson_ratio > -1.0 && data.poisson_ratio < 0.5))
+    throw Error("the Young's modulus and Poisson's ratio must describe an elastic solid");
+  if (!(data.facewidth > 0.0) || !std::isfinite(data.facewidth)) throw Error("the facewidth must be positive (mm)");
+  if (!(o.penalty > 0.0) || !std::isfinite(o.penalty)) throw Error("the contact penalty stiffness must be positive");
+  if (!(o.overlap >= 0.0) || !std::isfinite(o.overlap)) throw Error("the initial overlap must be zero or positive");
+  if (!(o.friction >= 0.0) || !std::isfinite(o.friction)) throw Error("the friction coefficient must be zero or positive");
+  if (contact.contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
+  (void)gear_maps(gear1.mesh, "make_pair_model (gear 1)");
+  (void)gear_maps(gear2.mesh, "make_pair_model (gear 2)");
   Fe_model m;
   m.options = o;
-  m.youngs_modulus = job.youngs_modulus;
-  m.poisson_ratio = job.poisson_ratio;
-  m.facewidth = job.gears[0].facewidth;
-  m.torque = job.torque * 1000.0;
-  const auto contact = job_contact(job);
-  m.contact = *contact;
-  if (m.contact.contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
-  const Tooth t2 = make_tooth(job, 2);
+  m.youngs_modulus = data.youngs_modulus;
+  m.poisson_ratio = data.poisson_ratio;
+  m.facewidth = data.facewidth;
+  m.torque = data.torque;
+  m.contact = contact;
   // Turn gear 2 into gear 1 by the overlap: the lever is the contact normal's distance from O2.
+  const Tooth& t1 = gear1.section.tooth;
+  const Tooth& t2 = gear2.section.tooth;
   const Contact_point& cp = m.contact.contacts.front();
-  const Tooth t1 = make_tooth(job, 1);
   const Vec2 n = rotate(t1.curve(Boundary_curve::right_profile).left_normal(cp.t1), m.contact.rotation1 - cp.tooth1 * 2 * pi / t1.teeth);
-  const double lever2 = std::abs(cross(cp.world - Vec2{0, job.centre_distance}, n));
+  const double lever2 = std::abs(cross(cp.world - Vec2{0, data.centre_distance}, n));
   m.overlap_angle = o.overlap / lever2;
-  // The model's own contact refinement goes on top of the job's areas.
-  Job mj = job;
-  if (job.model.contact_level > 0 && job.model.contact_radius > 0) {
-    Area_spec a;
-    a.name = "model_contact";
-    a.base = Area_spec::Base::contact;
-    a.radius = job.model.contact_radius;
-    a.level = job.model.contact_level;
-    mj.refinement.areas.push_back(a);
-  }
-  for (int g = 0; g < 2; ++g) {
-    Run_options ro;
-    ro.gear = g + 1;
-    ro.nseg = o.nseg;
-    ro.refine = o.refine;
-    ro.smooth = o.smooth;
-    Mesh_run run = run_mesh(mj, ro);
+  std::array<Gear_pose, 2> pose{gear1_pose(m.contact), gear2_pose(t2, data.centre_distance, m.contact)};
+  pose[1].angle -= m.overlap_angle;
+  std::array<Pair_gear*, 2> gears{&gear1, &gear2};
+  for (int g = 0; g < 2; ++g) { // the sections move into the model: t1 and t2 are not used below
     Model_body& b = m.body[g];
     b.name = "G" + std::to_string(g + 1);
-    b.section = run.base.section;
-    if (o.method == "argyris") {
-      Argyris_options ao;
-      ao.elements_per_tooth = std::max<std::size_t>(8, run.mesh().number_of_faces() / run.base.section.size());
-      b.mesh = argyris_mesh(run.base.section, ao);
-    } else {
-      b.mesh = run.mesh();
-    }
-    b.pose = g == 0 ? gear1_pose(m.contact) : gear2_pose(t2, job.centre_distance, m.contact);
-    if (g == 1) b.pose.angle -= m.overlap_angle;
+    b.section = std::move(gears[g]->section);
+    b.mesh = std::move(gears[g]->mesh);
+    b.pose = pose[g];
     b.rotation_free = g == 0;
     for (Vertex_index v : b.mesh.vertices()) {
       const Vec2 w = to_world(b.pose, {b.mesh.point(v).x(), b.mesh.point(v).y()});

@@ -2,6 +2,7 @@
 
 #include "gearquad/error.h"
 #include "gearquad/fe_model.h"
+#include "gearquad/pipeline.h"
 #include "gearquad/fe_results.h"
 
 #include <cstdlib>

@@ -1,9 +1,11 @@
 // gearquad, stage 9: the finite element model of a gear pair (paper §5, Fig. 10), written as
 // an Abaqus input file or in the dialect CalculiX 2.20 reads. Units: mm, N, MPa (torque N mm).
 //
-// Both gears are meshed by the pipeline (refined at their own contact points and fillet
-// points, smoothed), placed at their centres and turned to the analysed position; gear 2 is
-// turned a little further into gear 1 (`overlap`), because contact must be closed at the start.
+// The model takes both gears' meshes in their own frames (from the pipeline, or your own meshes
+// of the sections made with the library: they need the gq_ maps for the boundary curves), places
+// them at their centres and turns them to the analysed position of the contact analysis; gear 2
+// is turned a little further into gear 1 (`overlap`), because contact must be closed at the
+// start. The Job overload (pipeline.h) meshes both gears of a job and calls this.
 // The rim (bottom rim and the section's outer rim sides) is tied rigidly to a reference node at
 // each centre: x, y fixed at both, rotation free at O1 (where the torque acts, clockwise so that
 // gear 1 drives through its right flanks) and fixed at O2. Contact: the right profiles of the
@@ -21,8 +23,8 @@
 //                 CalculiX: *NODE FILE, *EL FILE, *CONTACT FILE (ASCII .frd) and *NODE PRINT
 #pragma once
 #include "gearquad/contact.h"
-#include "gearquad/job.h"
-#include "gearquad/pipeline.h"
+#include "gearquad/mesh.h"
+#include "gearquad/section.h"
 
 #include <map>
 #include <string>
@@ -33,12 +35,28 @@ namespace gearquad {
 enum class Dialect { abaqus, calculix };
 
 struct Model_options {
-  std::string method = "proposed";  ///< or "argyris"
+  std::string method = "proposed";  ///< how the meshes were made ("proposed" or "argyris"), for the record
   double penalty = 1e8;             ///< linear pressure-overclosure slope, MPa/mm
   double overlap = 5e-4;            ///< initial interference at the contact, mm
   double friction = 0.0;            ///< Coulomb coefficient; 0 = frictionless
+  // Used by the Job overload (pipeline.h) only:
   int nseg = 0;                     ///< override the job's seeding (0 = the job's)
   bool refine = true, smooth = true;
+};
+
+/// One gear as the model takes it: its section and a mesh of it in the gear's own frame (gear
+/// centre at the origin, tooth 0 on +y), with the gq_ maps.
+struct Pair_gear {
+  Section section;
+  Mesh mesh;
+};
+
+/// The pair's data apart from the meshes.
+struct Pair_data {
+  double centre_distance = 0;      ///< mm
+  double torque = 0;               ///< N mm on gear 1
+  double youngs_modulus = 0, poisson_ratio = 0;
+  double facewidth = 0;            ///< mm
 };
 
 /// One gear in the pair's frame.
@@ -63,8 +81,12 @@ struct Fe_model {
   double overlap_angle = 0;        ///< rad, gear 2 turned into gear 1
 };
 
-/// Builds the model of the job's pair. Throws Error when the job has no pair.
-Fe_model make_pair_model(const Job& job, const Model_options& options);
+/// Builds the model of a pair from both gears' meshes and the contact analysis at the position
+/// (tooth_contact_analysis of the two sections' teeth at the centre distance). Throws Error for
+/// non-positive loads or material data, a contact analysis with no contact, or meshes without
+/// the gq_ maps.
+Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result& contact, const Pair_data& data,
+                         const Model_options& options);
 
 /// The input file. Numbering is contiguous from 1: gear 1's nodes and elements, then gear 2's,
 /// then the reference nodes.

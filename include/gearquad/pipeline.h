@@ -2,6 +2,7 @@
 #pragma once
 #include "gearquad/auto_areas.h"
 #include "gearquad/base_mesh.h"
+#include "gearquad/fe_model.h"
 #include "gearquad/job.h"
 #include "gearquad/quality.h"
 #include "gearquad/refinement.h"
@@ -33,10 +34,22 @@ struct Mesh_run {
 /// Contact analysis of the job's pair at its refinement position (pitch point or rotation).
 /// Empty when the job has no second gear or no centre distance.
 std::optional<Contact_result> job_contact(const Job& job);
+/// The same for teeth already made from the job (make_tooth), so that nothing is made twice.
+std::optional<Contact_result> job_contact(const Job& job, const Tooth& gear1, const Tooth& gear2);
 
 /// Geometry -> decomposition -> seeds -> base mesh -> (contact, areas) -> refinement ->
 /// smoothing -> quality.
 /// Errors name the gear's parameters.
 Mesh_run run_mesh(const Job& job, const Run_options& options);
+/// The same from the gear's tooth (make_tooth(job, options.gear)) and the pair's contact
+/// analysis (job_contact), made once by the caller.
+Mesh_run run_mesh(const Job& job, const Tooth& tooth, const std::optional<Contact_result>& contact,
+                  const Run_options& options);
+
+/// The job's pair as a finite element model: the contact analysis once, both gears meshed by
+/// run_mesh (with the [model] contact refinement on top of the job's areas, or as Argyris
+/// meshes of about as many elements with options.method = "argyris"), then make_pair_model of
+/// fe_model.h. Throws Error naming the job key when the job has no pair or bad data.
+Fe_model make_pair_model(const Job& job, const Model_options& options);
 
 } // namespace gearquad
