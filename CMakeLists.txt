@@ -48,6 +48,7 @@ add_library(gearquad
   src/mesh_writers.cpp
   src/svg.cpp
   src/atomic_file.cpp
+  src/binary_readers.cpp
 )
 add_library(gearquad::gearquad ALIAS gearquad)
 target_include_directories(gearquad PUBLIC
@@ -58,6 +59,16 @@ target_link_libraries(gearquad PUBLIC CGAL::CGAL PRIVATE $<BUILD_INTERFACE:Eigen
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(gearquad PRIVATE -Wall -Wextra)
 set_target_properties(gearquad PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# zlib: compressed .vtu (--compress); without it gearquad builds and says so when asked.
+find_package(ZLIB QUIET)
+if(ZLIB_FOUND)
+  target_compile_definitions(gearquad PRIVATE GEARQUAD_HAVE_ZLIB=1)
+  target_link_libraries(gearquad PRIVATE ZLIB::ZLIB)
+  set(GEARQUAD_NEEDS_ZLIB TRUE)
+else()
+  set(GEARQUAD_NEEDS_ZLIB FALSE)
+  message(STATUS "gearquad: zlib not found, compressed .vtu output disabled")
+endif()
 
 if(GEARQUAD_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)

@@ -1,36 +1,183 @@
 #include "gearquad/writers.h"
 #include "gearquad/error.h"
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace gearquad {
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  // Write beside the target, then rename: readers never see a half-written file.
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write '" + path + "': check that the output directory exists and is writable");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw Error("failed writing '" + path + "' (disk full?)");
-    }
+// ---------------------------------------------------------------------------------- Sink
+void Sink::flush() {
+  if (len_ == 0) return;
+  drain(buf_.get(), len_);
+  drained_ += len_;
+  len_ = 0;
+}
+
+void Sink::write_slow(const char* data, std::size_t n) {
+  flush();
+  if (n >= cap_) {
+    drain(data, n);
+    drained_ += n;
+    return;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error("cannot move the new file into place at '" + path + "': " + ec.message());
+  std::copy_n(data, n, buf_.get());
+  len_ = n;
+}
+
+void Sink::patch(std::uint64_t pos, const void* data, std::size_t n) {
+  const char* d = static_cast<const char*>(data);
+  if (pos + n > position()) throw Error("internal: patch beyond the written bytes");
+  // The part already drained, then the part still in the buffer.
+  if (pos < drained_) {
+    const std::size_t k = static_cast<std::size_t>(std::min<std::uint64_t>(n, drained_ - pos));
+    rewrite(pos, d, k);
+    pos += k; d += k; n -= k;
+  }
+  if (n) std::copy_n(d, n, buf_.get() + (pos - drained_));
+}
+
+String_sink::~String_sink() {
+  try { flush(); } catch (...) {}
+}
+
+void String_sink::rewrite(std::uint64_t pos, const char* data, std::size_t n) {
+  std::copy_n(data, n, out_.begin() + static_cast<std::ptrdiff_t>(pos));
+}
+
+// ------------------------------------------------------- temporary files and signals
+namespace {
+
+// Temporary files in progress, for the signal handler (fixed slots: async-signal-safe).
+constexpr int slots = 64;
+char temp_paths[slots][4096];
+std::atomic<bool> temp_used[slots];
+
+void on_signal(int sig) {
+  for (int i = 0; i < slots; ++i)
+    if (temp_used[i].load()) ::unlink(temp_paths[i]);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void install_handlers() {
+  static bool done = false;
+  if (done) return;
+  done = true;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old{};
+    if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) std::signal(sig, on_signal);
   }
 }
 
+int register_temp(const std::string& p) {
+  if (p.size() >= sizeof temp_paths[0]) return -1;
+  for (int i = 0; i < slots; ++i)
+    if (!temp_used[i].load()) {
+      std::memcpy(temp_paths[i], p.c_str(), p.size() + 1);
+      temp_used[i].store(true);
+      return i;
+    }
+  return -1;
+}
+
+void unregister_temp(int slot) {
+  if (slot >= 0) temp_used[slot].store(false);
+}
+
+std::string errno_text() { return std::strerror(errno); }
+
+} // namespace
+
+// A temporary file written through the Sink's buffer with write(2), patched with pwrite(2).
+struct Output_files::File final : Sink {
+  std::string path, tmp;
+  int fd = -1, slot = -1;
+  bool closed = false, moved = false;
+
+  explicit File(const std::string& p) : path(p), tmp(p + ".tmp" + std::to_string(::getpid())) {
+    install_handlers();
+    slot = register_temp(tmp);
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) {
+      const std::string why = errno_text();
+      unregister_temp(slot);
+      throw Error("cannot write '" + path + "' (" + why + "): check that the output directory exists and is writable");
+    }
+  }
+  ~File() override {
+    if (fd >= 0) ::close(fd);
+    if (!moved) ::unlink(tmp.c_str());
+    unregister_temp(slot);
+  }
+  void drain(const char* d, std::size_t n) override {
+    while (n) {
+      const ssize_t w = ::write(fd, d, n);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) throw Error("failed writing '" + path + "': " + errno_text() + " (disk full?)");
+      d += w; n -= static_cast<std::size_t>(w);
+    }
+  }
+  void rewrite(std::uint64_t pos, const char* d, std::size_t n) override {
+    while (n) {
+      const ssize_t w = ::pwrite(fd, d, n, static_cast<off_t>(pos));
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) throw Error("failed writing '" + path + "': " + errno_text());
+      d += w; n -= static_cast<std::size_t>(w); pos += static_cast<std::uint64_t>(w);
+    }
+  }
+  void close_file() {
+    if (closed) return;
+    flush();
+    const int r = ::close(fd);
+    fd = -1;
+    if (r != 0) throw Error("failed writing '" + path + "': " + errno_text());
+    closed = true;
+  }
+};
+
+Output_files::Output_files() = default;
+
+Output_files::~Output_files() = default; // File's destructor removes what was not moved
+
+void Output_files::finish_current() {
+  if (files_.empty() || files_.back()->closed) return;
+  File& f = *files_.back();
+  f.close_file();
+  sizes_.push_back({f.path, f.position()});
+}
+
+Sink& Output_files::open(const std::string& path) {
+  if (committed_) throw Error("internal: Output_files::open after commit");
+  finish_current();
+  files_.push_back(std::make_unique<File>(path));
+  return *files_.back();
+}
+
+void Output_files::commit() {
+  finish_current();
+  committed_ = true;
+  for (auto& f : files_) {
+    if (::rename(f->tmp.c_str(), f->path.c_str()) != 0)
+      throw Error("cannot move the new file into place at '" + f->path + "': " + errno_text());
+    f->moved = true;
+    unregister_temp(f->slot);
+    f->slot = -1;
+  }
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) { write_files_atomic({{path, content}}); }
+
 void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files) {
-  for (const auto& f : files) write_file_atomic(f.first, f.second);
+  Output_files out;
+  for (const auto& f : files) out.open(f.first).write(f.second);
+  out.commit();
 }
 
 } // namespace gearquad

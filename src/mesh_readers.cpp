@@ -1,5 +1,6 @@
 #include "gearquad/mesh_readers.h"
 #include "gearquad/error.h"
+#include "detail/binary_readers.h"
 
 #include <algorithm>
 #include <cctype>
@@ -57,7 +58,8 @@ Read_mesh read_msh(const std::string& path) {
       std::istringstream s(l);
       int type = 0;
       s >> version >> type;
-      if (type != 0) L.fail("binary .msh is not supported; save as ASCII");
+      if (type == 1) return detail::read_msh_binary(path);
+      if (type != 0) L.fail("unknown .msh file-type " + std::to_string(type));
       if (version < 2.0 || version >= 5.0) L.fail("unsupported .msh version " + std::to_string(version));
       r.format = version >= 4.0 ? "msh4" : "msh2";
     } else if (l == "$Nodes") {
@@ -231,6 +233,7 @@ Read_mesh read_vtu(const std::string& path) {
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string s = buf.str();
+  if (s.find("format=\"appended\"") != std::string::npos) return detail::read_vtu_appended(path, s);
   // The DataArray inside <Points>, or the one with Name="name".
   auto array = [&](const std::string& name, bool points) {
     std::size_t p = points ? s.find("<Points") : 0;
@@ -242,7 +245,7 @@ Read_mesh read_vtu(const std::string& path) {
       const std::string tag = s.substr(p, close - p);
       if (points || attr(tag, "Name") == name) {
         if (attr(tag, "format") != "ascii")
-          throw Error(path + ": only ASCII .vtu files are read (DataArray format='" + attr(tag, "format") + "')");
+          throw Error(path + ": only ASCII and appended .vtu files are read (DataArray format='" + attr(tag, "format") + "')");
         const auto end = s.find("</DataArray>", close);
         return std::stringstream(s.substr(close + 1, end - close - 1));
       }
@@ -288,7 +291,7 @@ Read_mesh read_mesh_file(const std::string& path) {
   if (ext == "msh") r = read_msh(path);
   else if (ext == "inp") r = read_inp(path);
   else if (ext == "vtu") r = read_vtu(path);
-  else throw Error("'" + path + "': unknown mesh format; use .msh (Gmsh 2.2/4.1 ASCII), .inp (Abaqus/CalculiX) or .vtu");
+  else throw Error("'" + path + "': unknown mesh format; use .msh (Gmsh 2.2/4.1 ASCII, 4.1 binary), .inp (Abaqus/CalculiX) or .vtu");
   // Orient counter-clockwise when most cells run clockwise (a mesh seen from the other side).
   long neg = 0;
   for (const auto& q : r.quads) {

@@ -1,5 +1,6 @@
 // SVG pictures of sections and meshes.
 #include "gearquad/writers.h"
+#include "detail/format.h"
 #include "detail/svg_canvas.h"
 
 #include <cstdio>
@@ -8,14 +9,14 @@
 namespace gearquad {
 namespace detail {
 
-void Svg_canvas::fit(const std::vector<Vec2>& pts, double width_px) {
+void Svg_canvas::fit(const std::vector<Vec2>& pts, double width_px, double margin_frac) {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const auto& p : pts) {
     x0 = std::min(x0, p.x); x1 = std::max(x1, p.x);
     y0 = std::min(y0, p.y); y1 = std::max(y1, p.y);
   }
   const double w = std::max(x1 - x0, 1e-9), h = std::max(y1 - y0, 1e-9);
-  const double margin = 0.06 * std::max(w, h);
+  const double margin = margin_frac * std::max(w, h);
   minx = x0 - margin; maxy = y1 + margin;
   scale = width_px / (w + 2 * margin);
   width = width_px;
@@ -23,9 +24,8 @@ void Svg_canvas::fit(const std::vector<Vec2>& pts, double width_px) {
 }
 
 std::string Svg_canvas::num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f", v);
-  return b;
+  char b[64];
+  return std::string(b, fixed(b, v, 2)); // as %.2f
 }
 
 std::string Svg_canvas::header() const {

@@ -6,7 +6,7 @@
 
 namespace gearquad {
 namespace {
-using detail::g17;
+using detail::g17; // shortest round-trip form (std::to_chars)
 } // namespace
 
 std::string boundary_csv(const Section& s, int samples) {

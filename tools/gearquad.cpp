@@ -1,6 +1,7 @@
 // The gearquad command-line program.
 #include "cli_common.h"
 #include "huge_pages.h"
+#include "progress.h"
 
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
@@ -16,9 +17,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 namespace gearquad::cli {
 
@@ -175,36 +179,54 @@ Model_options model_options(const Job& job, const std::string& method, double pe
 }
 
 int cmd_model(const std::string& job_path, const std::string& dir, const std::string& dialect, const std::string& method,
-              double penalty, double friction, int nseg, bool refine, bool smooth) {
+              double penalty, double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet) {
+  Progress P("model", quiet);
   if (dialect != "abaqus" && dialect != "calculix") throw Error("--dialect " + dialect + ": use abaqus or calculix");
+  auto t = P.begin("reading the job");
   const Job job = read_job(job_path);
+  nlohmann::ordered_json timing;
+  timing["job"] = P.done(t, "job read");
   const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
+  t = P.begin("building the model (both gears meshed, placed, contact)");
   const Fe_model fm = make_pair_model(job, mo);
-  std::vector<std::pair<std::string, std::string>> files = {
-      {out_path(dir, "model.inp"), write_inp(fm, dialect == "abaqus" ? Dialect::abaqus : Dialect::calculix)},
-      {out_path(dir, "mesh_gear1.vtu"), mesh_vtu(fm.body[0].mesh)},
-      {out_path(dir, "mesh_gear2.vtu"), mesh_vtu(fm.body[1].mesh)}};
+  timing["model"] = P.done(t, "model built", std::to_string(fm.body[0].mesh.number_of_faces()) + " + " +
+                                                 std::to_string(fm.body[1].mesh.number_of_faces()) + " elements");
+  t = P.begin("writing the deck");
+  const std::string deck = write_inp(fm, dialect == "abaqus" ? Dialect::abaqus : Dialect::calculix);
+  timing["deck"] = P.done(t, "deck formatted");
+  make_dir(dir);
+  Output_files out;
+  out.open(out_path(dir, "model.inp")).write(deck);
+  t = P.begin("writing the meshes");
+  write_vtu(out.open(out_path(dir, "mesh_gear1.vtu")), fm.body[0].mesh, enc);
+  write_vtu(out.open(out_path(dir, "mesh_gear2.vtu")), fm.body[1].mesh, enc);
+  timing["write_vtu"] = P.done(t, "wrote mesh_gear1.vtu, mesh_gear2.vtu");
   nlohmann::ordered_json r;
   r["job"] = job_path;
   r["dialect"] = dialect;
   r["model"] = model_json(fm);
-  files.push_back({out_path(dir, "report.json"), r.dump(2) + "\n"});
-  make_dir(dir);
-  write_files_atomic(files);
+  timing["total"] = P.elapsed();
+  r["timing_s"] = timing;
+  out.open(out_path(dir, "report.json")).write(r.dump(2) + "\n");
+  out.commit();
+  P.finish("");
   std::cout << "gearquad model: " << dialect << " deck with " << fm.body[0].mesh.number_of_faces() << " + "
             << fm.body[1].mesh.number_of_faces() << " elements; wrote " << dir << "/{model.inp,mesh_gear1.vtu,mesh_gear2.vtu,report.json}\n";
   return 0;
 }
 
 int cmd_solve(const std::string& job_path, const std::string& dir, const std::string& method, double penalty,
-              double friction, int nseg, bool refine, bool smooth) {
+              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet) {
+  Progress P("solve", quiet);
   const Job job = read_job(job_path);
   const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
+  auto t = P.begin("building the model");
   const Fe_model fm = make_pair_model(job, mo);
+  P.done(t, "model built");
   make_dir(dir);
-  const auto t0 = std::chrono::steady_clock::now();
+  t = P.begin("CalculiX (ccx) running");
   const Fe_results res = solve_with_calculix(fm, dir);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double secs = P.done(t, "CalculiX solved and its results read");
   const Hertz_result& h = res.hertz;
   nlohmann::ordered_json r;
   r["job"] = job_path;
@@ -233,38 +255,130 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
     std::snprintf(b, sizeof b, "%zu,%.9g,%.12g,%.12g,%.9g\n", p.node, p.s, p.world.x, p.world.y, p.pressure);
     csv += b;
   }
-  write_files_atomic({{out_path(dir, "pressure.csv"), csv},
-                      {out_path(dir, "pressure.svg"), pressure_svg(res)},
-                      {out_path(dir, "von_mises.svg"), von_mises_svg(fm, res)},
-                      {out_path(dir, "mesh_gear1.vtu"), mesh_vtu(fm.body[0].mesh)},
-                      {out_path(dir, "mesh_gear2.vtu"), mesh_vtu(fm.body[1].mesh)},
-                      {out_path(dir, "results.json"), r.dump(2) + "\n"}});
+  Output_files out;
+  out.open(out_path(dir, "pressure.csv")).write(csv);
+  out.open(out_path(dir, "pressure.svg")).write(pressure_svg(res));
+  out.open(out_path(dir, "von_mises.svg")).write(von_mises_svg(fm, res));
+  write_vtu(out.open(out_path(dir, "mesh_gear1.vtu")), fm.body[0].mesh, enc);
+  write_vtu(out.open(out_path(dir, "mesh_gear2.vtu")), fm.body[1].mesh, enc);
+  out.open(out_path(dir, "results.json")).write(r.dump(2) + "\n");
+  out.commit();
+  P.finish("");
   std::cout << "gearquad solve: p_max " << res.p_max << " MPa (Hertz " << h.p_max << "), width " << res.width_fit
             << " mm (Hertz " << 2 * h.half_width << "), von Mises " << res.von_mises_contact << " MPa at the contact, "
             << res.von_mises_fillet[0] << " MPa at the loaded fillet; wrote " << dir << "/results.json\n";
   return 0;
 }
 
-int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, bool nodes,
-             const std::string& colour, bool no_refine, bool no_smooth, const std::string& method) {
-  const auto t0 = std::chrono::steady_clock::now();
+// What `mesh` writes and how (--formats, --ascii, --compress, --window).
+struct Output_options {
+  bool vtu = true, msh = true, svg = true;
+  bool formats_given = false; // an explicit --formats draws the SVG at any size
+  bool ascii = false, compress = false;
+  std::optional<std::array<double, 4>> window;
+  Vtu_encoding vtu_encoding() const { return ascii ? Vtu_encoding::ascii : compress ? Vtu_encoding::zlib : Vtu_encoding::raw; }
+};
+
+constexpr std::size_t svg_max_elements = 50000;
+
+Output_options output_options(const std::string& formats, bool formats_given, bool ascii, bool compress,
+                              const std::string& window) {
+  Output_options oo;
+  oo.formats_given = formats_given;
+  oo.ascii = ascii;
+  oo.compress = compress;
+  if (ascii && compress) throw Error("--compress applies to the binary .vtu: drop --ascii or --compress");
+  if (compress && !zlib_available())
+    throw Error("--compress needs zlib: this gearquad was built without it (install zlib1g-dev and rebuild)");
+  oo.vtu = oo.msh = oo.svg = false;
+  std::size_t p = 0;
+  for (;;) {
+    const auto e = formats.find(',', p);
+    const std::string f = formats.substr(p, e == std::string::npos ? std::string::npos : e - p);
+    if (f == "vtu") oo.vtu = true;
+    else if (f == "msh") oo.msh = true;
+    else if (f == "svg") oo.svg = true;
+    else if (f == "inp") throw Error("--formats " + formats + ": 'inp' is the FE model of the pair: use `gearquad model`");
+    else throw Error("--formats " + formats + ": unknown format '" + f + "'; use a comma-separated list of vtu, msh, svg");
+    if (e == std::string::npos) break;
+    p = e + 1;
+  }
+  if (!window.empty()) {
+    std::array<double, 4> w{};
+    std::size_t q = 0;
+    int k = 0;
+    try {
+      for (; k < 4; ++k) {
+        std::size_t used = 0;
+        w[k] = std::stod(window.substr(q), &used);
+        q += used;
+        if (k < 3) {
+          if (q >= window.size() || window[q] != ',') throw std::invalid_argument("comma");
+          ++q;
+        }
+      }
+      if (q != window.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw Error("--window " + window + ": give four numbers x0,y0,x1,y1 (mm, the mesh's frame)");
+    }
+    if (!(w[2] > w[0]) || !(w[3] > w[1])) throw Error("--window " + window + ": needs x1 > x0 and y1 > y0");
+    oo.window = w;
+    oo.svg = true;
+  }
+  return oo;
+}
+
+std::string megabytes(std::uint64_t bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f MB", static_cast<double>(bytes) / 1e6);
+  return b;
+}
+
+int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, bool nodes, const std::string& colour,
+             bool no_refine, bool no_smooth, const std::string& method, const std::string& compare,
+             const Output_options& oo, bool quiet) {
+  Progress P("mesh", quiet);
+  nlohmann::ordered_json timing;
+  auto t = P.begin("reading the job");
   const Job job = read_job(job_path);
+  timing["job"] = P.done(t, "job read");
   if (method != "proposed" && method != "argyris") throw Error("--method " + method + ": use proposed or argyris");
+  if (!compare.empty() && compare != "argyris") throw Error("--compare " + compare + ": the comparison mesher is argyris");
   o.refine = !no_refine;
   o.smooth = !no_smooth;
+  t = P.begin("meshing (base mesh, refinement, smoothing, quality)");
   Mesh_run run = run_mesh(job, o);
-  // The Argyris mesh of the same section with about as many elements as the proposed one.
-  Argyris_options ao;
-  ao.elements_per_tooth = std::max<std::size_t>(8, run.mesh().number_of_faces() / run.base.section.size());
-  Mesh argyris = argyris_mesh(run.base.section, ao);
-  const Quality_summary argyris_quality = compute_quality(argyris);
+  const double pipeline = P.done(t, "pipeline", std::to_string(run.mesh().number_of_faces()) + " elements");
+  {
+    const Base_mesh_report& br = run.base.report;
+    P.line("  base mesh", br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing,
+           std::to_string(br.elements) + " elements");
+    if (run.refined) P.line("  refinement", run.refined->report.seconds, std::to_string(run.refined->mesh.number_of_faces()) + " elements");
+    if (run.smoothing) P.line("  smoothing", run.smoothing->seconds, std::to_string(run.smoothing->sweeps_done) + " sweeps");
+  }
   const bool use_argyris = method == "argyris";
-  const Mesh& mesh = use_argyris ? argyris : run.mesh();
-  const Quality_summary& quality = use_argyris ? argyris_quality : run.quality;
+  const bool want_comparison = compare == "argyris";
+  // The Argyris mesh of the same section with about as many elements as the proposed one,
+  // built only when it is the output or the comparison was asked for.
+  std::optional<Mesh> argyris;
+  std::optional<Quality_summary> argyris_quality;
+  if (use_argyris || want_comparison) {
+    t = P.begin("Argyris mesh");
+    Argyris_options ao;
+    ao.elements_per_tooth = std::max<std::size_t>(8, run.mesh().number_of_faces() / run.base.section.size());
+    argyris = argyris_mesh(run.base.section, ao);
+    argyris_quality = compute_quality(*argyris);
+    timing["argyris"] = P.done(t, "Argyris mesh", std::to_string(argyris->number_of_faces()) + " elements");
+  }
+  const Mesh& mesh = use_argyris ? *argyris : run.mesh();
+  const Quality_summary& quality = use_argyris ? *argyris_quality : run.quality;
+  t = P.begin("checking the mesh");
   const Validity v = check_mesh(mesh);
+  timing["validity"] = P.done(t, "validity checked");
   if (v.inverted || !v.conformal) throw Error("the mesh is invalid: " + v.problem);
   Svg_options so;
   so.draw_nodes = nodes;
+  so.window = oo.window;
   if (colour == "auto") so.colouring = use_argyris ? Svg_colouring::quality : run.refined ? Svg_colouring::level : Svg_colouring::patch;
   else if (colour == "patch") so.colouring = Svg_colouring::patch;
   else if (colour == "level") so.colouring = Svg_colouring::level;
@@ -303,30 +417,71 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
                       {"sliding_nodes", run.smoothing->sliding_nodes}, {"seconds", run.smoothing->seconds}};
   else r["smoothing"] = no_smooth ? "off (--no-smooth)" : "no [smoothing] in the job";
   // The paper's comparison (§5): Argyris f_O over ours, at about the same number of elements.
-  r["comparison"] = {{"argyris", {{"elements", argyris.number_of_faces()}, {"nodes", argyris.number_of_vertices()},
-                                  {"oddy_avg", argyris_quality.oddy_avg}, {"oddy_max", argyris_quality.oddy_max}}},
-                     {"proposed", {{"elements", run.mesh().number_of_faces()}, {"oddy_avg", run.quality.oddy_avg},
-                                   {"oddy_max", run.quality.oddy_max}}},
-                     {"oddy_max_ratio", argyris_quality.oddy_max / run.quality.oddy_max},
-                     {"oddy_avg_ratio", argyris_quality.oddy_avg / run.quality.oddy_avg}};
-  std::vector<std::pair<std::string, std::string>> files = {
-      {out_path(dir, "mesh.vtu"), mesh_vtu(mesh)},
-      {out_path(dir, "mesh.msh"), mesh_msh(mesh)},
-      {out_path(dir, "mesh.svg"), mesh_svg(mesh, so)}};
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r["timing_s"] = {{"decomposition", bm.report.seconds_decomposition}, {"seeding", bm.report.seconds_seeding},
-                   {"meshing", bm.report.seconds_meshing},
-                   {"refinement", run.refined ? run.refined->report.seconds : 0.0},
-                   {"smoothing", run.smoothing ? run.smoothing->seconds : 0.0}, {"total", total}};
-  files.push_back({out_path(dir, "report.json"), r.dump(2) + "\n"});
+  if (want_comparison)
+    r["comparison"] = {{"argyris", {{"elements", argyris->number_of_faces()}, {"nodes", argyris->number_of_vertices()},
+                                    {"oddy_avg", argyris_quality->oddy_avg}, {"oddy_max", argyris_quality->oddy_max}}},
+                       {"proposed", {{"elements", run.mesh().number_of_faces()}, {"oddy_avg", run.quality.oddy_avg},
+                                     {"oddy_max", run.quality.oddy_max}}},
+                       {"oddy_max_ratio", argyris_quality->oddy_max / run.quality.oddy_max},
+                       {"oddy_avg_ratio", argyris_quality->oddy_avg / run.quality.oddy_avg}};
+  // Every output streamed into its temporary file; all moved into place at the end.
+  bool svg = oo.svg;
+  if (svg) {
+    const std::size_t n = svg_element_count(mesh, so);
+    if (n > svg_max_elements && !oo.formats_given) {
+      svg = false;
+      P.note("mesh.svg not written: " + std::to_string(n) + " elements" + (so.window ? " in the window" : "") +
+             " (more than " + std::to_string(svg_max_elements) +
+             " make a picture no viewer shows usefully); draw a part with --window x0,y0,x1,y1, or ask for the "
+             "whole picture with --formats including svg");
+    }
+  }
   make_dir(dir);
-  write_files_atomic(files);
+  Output_files out;
+  nlohmann::ordered_json files;
+  std::vector<std::string> written;
+  auto write = [&](const std::string& name, const std::string& key, const std::string& format, auto&& fn) {
+    const auto tw = P.begin("writing " + name);
+    Sink& s = out.open(out_path(dir, name.c_str()));
+    fn(s);
+    const std::uint64_t bytes = s.position();
+    timing[key] = P.done(tw, "wrote " + name, megabytes(bytes) + ", " + format);
+    files[name] = {{"format", format}, {"bytes", bytes}};
+    written.push_back(name);
+  };
+  const Vtu_encoding enc = oo.vtu_encoding();
+  if (oo.vtu)
+    write("mesh.vtu", "write_vtu",
+          enc == Vtu_encoding::ascii ? "VTK XML ASCII" : enc == Vtu_encoding::zlib ? "VTK XML appended, zlib" : "VTK XML appended, raw",
+          [&](Sink& s) { write_vtu(s, mesh, enc); });
+  if (oo.msh)
+    write("mesh.msh", "write_msh", oo.ascii ? "Gmsh 4.1 ASCII" : "Gmsh 4.1 binary", [&](Sink& s) { write_msh(s, mesh, !oo.ascii); });
+  if (svg) write("mesh.svg", "write_svg", "SVG", [&](Sink& s) { write_svg(s, mesh, so); });
+  const Base_mesh_report& br = bm.report;
+  const double in_pipeline = br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing +
+                             (run.refined ? run.refined->report.seconds : 0.0) + (run.smoothing ? run.smoothing->seconds : 0.0);
+  nlohmann::ordered_json ts = {{"decomposition", br.seconds_decomposition}, {"seeding", br.seconds_seeding},
+                               {"meshing", br.seconds_meshing},
+                               {"refinement", run.refined ? run.refined->report.seconds : 0.0},
+                               {"smoothing", run.smoothing ? run.smoothing->seconds : 0.0},
+                               {"contact_areas_quality", std::max(0.0, pipeline - in_pipeline)}};
+  for (auto& kv : timing.items()) ts[kv.key()] = kv.value();
+  ts["total"] = P.elapsed();
+  r["timing_s"] = ts;
+  r["files"] = files;
+  write("report.json", "report", "JSON", [&](Sink& s) { s.write(r.dump(2) + "\n"); });
+  t = P.begin("moving the files into place");
+  out.commit();
+  P.done(t, "files in place");
+  P.finish(std::to_string(mesh.number_of_faces()) + " elements");
   std::cout << "gearquad mesh: gear " << o.gear << ", " << bm.section.size() << " teeth: " << mesh.number_of_faces()
             << " elements, " << mesh.number_of_vertices() << " nodes";
   if (use_argyris) std::cout << " (Argyris)";
   else if (run.refined) std::cout << " (base " << bm.report.elements << " elements, refined in " << run.areas.size() << " areas)";
   std::cout << "; f_O avg " << quality.oddy_avg << ", max " << quality.oddy_max;
-  std::cout << "; wrote " << dir << "/{mesh.vtu,mesh.msh,mesh.svg,report.json}\n";
+  std::cout << "; wrote " << dir << "/{";
+  for (std::size_t i = 0; i < written.size(); ++i) std::cout << (i ? "," : "") << written[i];
+  std::cout << "}\n";
   return 0;
 }
 
@@ -369,6 +524,17 @@ int main(int argc, char** argv) {
   std::string method = "proposed";
   mesh->add_option("--method", method, "proposed (the paper's procedure) or argyris (the comparison mesh of §5, "
                                        "with about as many elements as the proposed one)");
+  std::string compare, formats = "vtu,msh,svg", window;
+  bool ascii = false, compress = false, quiet = false;
+  mesh->add_option("--compare", compare, "argyris: also build the Argyris mesh with about as many elements and report "
+                                         "the f_O ratios (report.json 'comparison')");
+  auto* formats_opt = mesh->add_option("--formats", formats, "Comma-separated outputs among vtu, msh, svg (default: all "
+                                                             "three; the SVG is skipped above 50,000 elements unless "
+                                                             "svg is listed here)");
+  mesh->add_flag("--ascii", ascii, "ASCII .vtu and .msh (default: binary: VTK appended raw data, Gmsh 4.1 binary)");
+  mesh->add_flag("--compress", compress, "zlib-compressed .vtu (binary only)");
+  mesh->add_option("--window", window, "Draw only x0,y0,x1,y1 (mm) in mesh.svg");
+  mesh->add_flag("-q,--quiet", quiet, "No progress or notes on stderr");
 
   auto* model = app.add_subcommand("model", "Finite element model of the job's pair: model.inp (Abaqus or CalculiX), meshes, report.json");
   auto* solve = app.add_subcommand("solve", "Write the CalculiX model, run ccx, read the results: results.json, pressure.csv, "
@@ -385,6 +551,9 @@ int main(int argc, char** argv) {
     c->add_option("--nseg", o.nseg, "Automatic seeding with this nseg")->check(CLI::PositiveNumber);
     c->add_flag("--no-refine", no_refine, "Uniform meshes: no local refinement (the paper's Reference model with --nseg 32)");
     c->add_flag("--no-smooth", no_smooth, "No smoothing");
+    c->add_flag("--ascii", ascii, "ASCII mesh_gear*.vtu (default: binary, VTK appended raw data)");
+    c->add_flag("--compress", compress, "zlib-compressed mesh_gear*.vtu");
+    c->add_flag("-q,--quiet", quiet, "No progress on stderr");
   }
   model->add_option("--dialect", dialect, "abaqus or calculix");
 
@@ -416,10 +585,13 @@ int main(int argc, char** argv) {
   }
   try {
     if (*geo) return cmd_geometry(job, dir, o, samples);
-    if (*mesh) return cmd_mesh(job, dir, o, nodes, colour, no_refine, no_smooth, method);
+    if (*mesh)
+      return cmd_mesh(job, dir, o, nodes, colour, no_refine, no_smooth, method, compare,
+                      output_options(formats, formats_opt->count() > 0, ascii, compress, window), quiet);
+    const Vtu_encoding enc = output_options("vtu", false, ascii, compress, "").vtu_encoding();
     if (*qual) return cmd_quality(mesh_file, as_json, elements_csv);
-    if (*model) return cmd_model(job, dir, dialect, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth);
-    if (*solve) return cmd_solve(job, dir, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth);
+    if (*model) return cmd_model(job, dir, dialect, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet);
+    if (*solve) return cmd_solve(job, dir, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet);
     if (*sweep) return run_sweep(job, vary, csv, jobs, o.gear);
   } catch (const std::exception& e) {
     std::cerr << "gearquad: error: " << e.what() << '\n';

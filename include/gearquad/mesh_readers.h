@@ -16,8 +16,8 @@ struct Read_mesh {
   std::string format;
 };
 
-/// Reads Gmsh .msh 4.1 or 2.2 ASCII, Abaqus/CalculiX .inp (*NODE, *ELEMENT) or VTK XML .vtu
-/// (ASCII), by extension. Quads are oriented counter-clockwise when the whole mesh runs
+/// Reads Gmsh .msh 4.1 or 2.2 ASCII or 4.1 binary, Abaqus/CalculiX .inp (*NODE, *ELEMENT) or
+/// VTK XML .vtu (ASCII, or raw appended data, plain or zlib-compressed), by extension. Quads are oriented counter-clockwise when the whole mesh runs
 /// clockwise (x-y plane seen from -z). Throws Error naming the file and line.
 Read_mesh read_mesh_file(const std::string& path);
 

@@ -9,7 +9,8 @@ namespace gearquad::detail {
 
 struct Svg_canvas {
   double minx = 0, maxy = 0, scale = 1, width = 800, height = 800;
-  void fit(const std::vector<Vec2>& pts, double width_px);
+  /// Fits the points' bounding box, with a margin of `margin` times its larger side.
+  void fit(const std::vector<Vec2>& pts, double width_px, double margin = 0.06);
   double X(double x) const { return (x - minx) * scale; }
   double Y(double y) const { return (maxy - y) * scale; }
   std::string header() const;
