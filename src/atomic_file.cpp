@@ -163,6 +163,12 @@ Sink& Output_files::open(const std::string& path) {
 void Output_files::commit() {
   finish_current();
   committed_ = true;
+  // A target that cannot be replaced (a directory in its place) fails the whole set first.
+  for (auto& f : files_) {
+    struct stat st{};
+    if (::stat(f->path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+      throw Error("cannot write '" + f->path + "': a directory of that name is in the way");
+  }
   for (auto& f : files_) {
     if (::rename(f->tmp.c_str(), f->path.c_str()) != 0)
       throw Error("cannot move the new file into place at '" + f->path + "': " + errno_text());

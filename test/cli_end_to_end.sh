@@ -46,30 +46,62 @@ bad "malformed csv" "'$gq' geometry '$out/jobs/badcsv.toml' -o '$out/bad'"
 bad "missing job" "'$gq' mesh '$out/jobs/none.toml' -o '$out/bad'"
 bad "teeth out of range" "'$gq' mesh '$data/paper_pair.toml' --teeth 31 -o '$out/bad'"
 
-# Real readers.
+# Real readers: gmsh for .msh (binary, the default, and --ascii), VTK for .vtu (raw binary, the
+# default, zlib-compressed and ASCII), the binary files checked value for value against ASCII.
+pp="$out/paper_pair/mesh"
+check "'$gq' mesh '$data/paper_pair.toml' --ascii -o '$out/ascii' >/dev/null && head -c 200 '$out/ascii/mesh.vtu' | grep -q . && grep -q 'format=\"ascii\"' '$out/ascii/mesh.vtu' && sed -n 2p '$out/ascii/mesh.msh' | grep -qx '4.1 0 8'" "mesh --ascii"
+check "grep -q '<AppendedData encoding=\"raw\">' '$pp/mesh.vtu' && sed -n 2p '$pp/mesh.msh' | grep -qx '4.1 1 8'" "binary outputs by default"
+check "'$gq' mesh '$data/paper_pair.toml' --compress -o '$out/zlib' >/dev/null && grep -q 'vtkZLibDataCompressor' '$out/zlib/mesh.vtu' && [ \$(stat -c %s '$out/zlib/mesh.vtu') -lt \$(stat -c %s '$pp/mesh.vtu') ]" "mesh --compress"
 if command -v gmsh >/dev/null 2>&1; then
-  check "gmsh -nopopup -0 '$out/paper_pair/mesh/mesh.msh' -o '$out/reread.msh' -format msh41 >'$out/gmsh.log' 2>&1 && grep -q 'Nodes' '$out/reread.msh'" "gmsh reads mesh.msh"
-  n=$(python3 -c "import json; print(json.load(open('$out/paper_pair/mesh/report.json'))['mesh']['nodes'])")
-  check "awk '/^\\\$Nodes/{getline; print \$2; exit}' '$out/reread.msh' | grep -qx $n" "gmsh keeps all $n nodes"
+  n=$(python3 -c "import json; print(json.load(open('$pp/report.json'))['mesh']['nodes'])")
+  e=$(python3 -c "import json; print(json.load(open('$pp/report.json'))['mesh']['elements'])")
+  for kind in binary ascii; do
+    src="$pp/mesh.msh"; [ $kind = ascii ] && src="$out/ascii/mesh.msh"
+    check "gmsh -nopopup -0 '$src' -o '$out/reread_$kind.msh' -format msh41 >'$out/gmsh_$kind.log' 2>&1 && grep -q 'Nodes' '$out/reread_$kind.msh' && ! grep -qi 'error' '$out/gmsh_$kind.log'" "gmsh reads the $kind mesh.msh"
+    check "awk '/^\\\$Nodes/{getline; print \$2; exit}' '$out/reread_$kind.msh' | grep -qx $n" "gmsh keeps all $n nodes ($kind)"
+    check "[ \$(awk '/^\\\$Elements/{f=1; getline; next} /^\\\$EndElements/{f=0} f && NF==4 && \$1==2 && \$3==3 {s+=\$4} END{print s}' '$out/reread_$kind.msh') -eq $e ]" "gmsh keeps all $e quads ($kind)"
+  done
+  check "'$gq' quality '$out/reread_binary.msh' --json > '$out/q_gmsh.json' && python3 -c \"import json,sys; q=json.load(open('$out/q_gmsh.json')); r=json.load(open('$pp/report.json')); sys.exit(0 if q['elements']==r['mesh']['elements'] and abs(q['oddy_max']-r['quality']['oddy_max'])<1e-9*r['quality']['oddy_max'] else 1)\"" "gmsh's re-save (16 digits) of the binary mesh has our elements and f_O"
 else
   echo "skip: gmsh not installed"
 fi
 # Debian's python3-vtk9 lives with Debian's interpreter, which may not be the first python3.
 py=/usr/bin/python3; [ -x "$py" ] || py=python3
 if "$py" -c "import vtk" >/dev/null 2>&1; then
-  check "$py '$(dirname "$0")/read_vtu.py' '$out/paper_pair/mesh/mesh.vtu' '$out/paper_pair/mesh/report.json'" "VTK reads mesh.vtu"
+  check "$py '$(dirname "$0")/read_vtu.py' '$pp/mesh.vtu' '$pp/report.json'" "VTK reads mesh.vtu"
+  check "$py '$(dirname "$0")/read_vtu.py' '$pp/mesh.vtu' '$pp/report.json' '$out/ascii/mesh.vtu'" "VTK: binary mesh.vtu holds the ASCII one's values"
+  check "$py '$(dirname "$0")/read_vtu.py' '$out/zlib/mesh.vtu' '$out/zlib/report.json' '$out/ascii/mesh.vtu'" "VTK: compressed mesh.vtu holds the ASCII one's values"
 else
   echo "skip: python3-vtk9 not installed"
 fi
 # Argyris comparison mesh and the quality command on our own and on foreign files.
 check "'$gq' mesh '$data/paper_pair.toml' --method argyris -o '$out/argyris' >/dev/null" "mesh --method argyris"
-check "python3 -c \"import json,sys; r=json.load(open('$out/paper_pair/mesh/report.json')); c=r['comparison']; sys.exit(0 if c['oddy_max_ratio']>1 and r['smoothing']['sweeps']==10 else 1)\"" "report has the Argyris comparison and smoothing"
-for f in "$out/paper_pair/mesh/mesh.msh" "$out/paper_pair/mesh/mesh.vtu" "$out/argyris/mesh.msh"; do
+check "'$gq' mesh '$data/paper_pair.toml' --compare argyris -o '$out/compare' >/dev/null" "mesh --compare argyris"
+check "python3 -c \"import json,sys; r=json.load(open('$out/compare/report.json')); c=r['comparison']; sys.exit(0 if c['oddy_max_ratio']>1 and r['smoothing']['sweeps']==10 else 1)\"" "report has the Argyris comparison and smoothing"
+check "python3 -c \"import json,sys; r=json.load(open('$pp/report.json')); t=r['timing_s']; sys.exit(0 if 'comparison' not in r and 'argyris' not in t and all(k in t for k in ('meshing','refinement','smoothing','write_vtu','write_msh','write_svg','total')) and t['total']>=t['write_svg'] else 1)\"" "no comparison unless asked; timing_s has the writing"
+for f in "$pp/mesh.msh" "$pp/mesh.vtu" "$out/argyris/mesh.msh" "$out/ascii/mesh.msh" "$out/ascii/mesh.vtu" "$out/zlib/mesh.vtu"; do
   check "'$gq' quality '$f' --json > '$out/q.json' && python3 -c \"import json,sys; q=json.load(open('$out/q.json')); sys.exit(0 if q['elements']>0 and q['inverted']==0 else 1)\"" "quality $(basename "$f")"
 done
 if "$py" -c "import vtk" >/dev/null 2>&1; then
   check "$py '$(dirname "$0")/oddy_vs_vtk.py' '$gq' '$out/oddy'" "Oddy agrees with vtkMeshQuality on random quads"
 fi
+# Only what is asked: --formats; the SVG of a large mesh skipped with a note, drawn in a window.
+check "'$gq' mesh '$data/paper_pair.toml' --formats vtu -o '$out/only_vtu' >/dev/null && [ \"\$(ls '$out/only_vtu' | tr '\\n' ' ')\" = 'mesh.vtu report.json ' ]" "--formats vtu writes only mesh.vtu and report.json"
+check "'$gq' mesh '$data/paper_pair.toml' --nseg 24 --no-refine --no-smooth -o '$out/big' >/dev/null 2>'$out/big.err' && [ ! -e '$out/big/mesh.svg' ] && grep -q 'mesh.svg not written: 58752 elements' '$out/big.err' && [ -s '$out/big/mesh.msh' ]" "SVG of 58,752 elements skipped with a note"
+check "'$gq' mesh '$data/paper_pair.toml' --nseg 24 --no-refine --no-smooth --quiet -o '$out/bigq' >/dev/null 2>'$out/bigq.err' && [ ! -s '$out/bigq.err' ]" "--quiet: nothing on stderr"
+check "'$gq' mesh '$data/paper_pair.toml' --nseg 24 --no-refine --no-smooth --window -1,31,1,33 -o '$out/window' >/dev/null && n=\$(grep -c '<polygon' '$out/window/mesh.svg') && [ \$n -gt 100 ] && [ \$n -lt 50000 ]" "--window draws a part of a large mesh"
+bad "unknown format" "'$gq' mesh '$data/paper_pair.toml' --formats vtu,stl -o '$out/bad'"
+bad "bad window" "'$gq' mesh '$data/paper_pair.toml' --window 1,2,3 -o '$out/bad'"
+bad "empty window" "'$gq' mesh '$data/paper_pair.toml' --window 1,2,0,3 -o '$out/bad'"
+bad "unknown comparison" "'$gq' mesh '$data/paper_pair.toml' --compare gmsh -o '$out/bad'"
+# A failure while writing (file size limit) leaves the earlier outputs as they were and no temporary files.
+cp -r "$pp" "$out/keep"
+if (trap '' XFSZ; ulimit -f 200; "$gq" mesh "$data/paper_pair.toml" --nseg 16 --no-refine --no-smooth -o "$out/keep" >/dev/null 2>"$out/err.txt"); then
+  echo "FAILED: a write beyond the file size limit exited 0"; fail=1
+elif ! grep -q "failed writing" "$out/err.txt" || ! cmp -s "$pp/mesh.vtu" "$out/keep/mesh.vtu" || ! cmp -s "$pp/report.json" "$out/keep/report.json" || ls "$out/keep" | grep -q tmp; then
+  echo "FAILED: a failed write replaced outputs or left temporary files: $(cat "$out/err.txt") $(ls "$out/keep")"; fail=1
+else echo "ok: a failed write keeps the old outputs and removes its temporary files: $(head -c 120 "$out/err.txt")"; fi
+
 # Sweep: every combination valid or a clear error, one CSV row each, a summary line.
 check "'$gq' sweep '$data/asymmetric.toml' --vary pressure_angle_right=14.5:35:5 --vary teeth=10:150:35 --vary nseg=1:3:2 -o '$out/sweep.csv' > '$out/sweep.txt' && [ \$(wc -l < '$out/sweep.csv') -eq 51 ] && grep -q '^sweep: 50 combinations' '$out/sweep.txt' && ! grep -q ',invalid,' '$out/sweep.csv'" "sweep over 50 asymmetric gears"
 bad "sweep with a bad range" "'$gq' sweep '$data/asymmetric.toml' --vary teeth=10:5:1 -o '$out/bad/s.csv'"

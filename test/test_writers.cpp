@@ -2,9 +2,12 @@
 
 #include "gearquad/base_mesh.h"
 #include "gearquad/error.h"
+#include "gearquad/mesh_readers.h"
 #include "gearquad/mesh_writers.h"
+#include "gearquad/quality.h"
 #include "gearquad/writers.h"
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -27,7 +30,7 @@ TEST_CASE("writers: boundary.csv and points.csv", "[writers]") {
   CHECK(count(b, "-1,left_fillet,") == 11);
   const std::string p = points_csv(s);
   CHECK(count(p, "\n") == 1 + 3 * 8);
-  // 17 significant digits round-trip the coordinates.
+  // The shortest round-trip numbers read back to the same doubles.
   std::istringstream in(p);
   std::string line;
   std::getline(in, line);
@@ -67,4 +70,171 @@ TEST_CASE("writers: atomic writes leave no partial file", "[writers]") {
   int files = 0;
   for (auto& e : std::filesystem::directory_iterator(dir)) { (void)e; ++files; }
   CHECK(files == 1);
+}
+
+namespace {
+Base_mesh three_teeth(int nseg) {
+  Seeding_options o;
+  o.nseg = nseg;
+  Base_mesh bm = make_base_mesh(make_section(make_rack_tooth(gq_test::paper_gear()), 3), o);
+  compute_quality(bm.mesh);
+  return bm;
+}
+int files_in(const std::string& dir) {
+  int n = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir)) { (void)e; ++n; }
+  return n;
+}
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+} // namespace
+
+TEST_CASE("writers: binary and ASCII .vtu/.msh read back to the same nodes and quads", "[writers]") {
+  // nseg 16: about 26,000 elements, so that the files pass the 1 MB write buffer and the zlib
+  // block sizes are patched in after they were written out.
+  const Base_mesh bm = three_teeth(16);
+  const std::string dir = gq_test::temp_dir("binary");
+  {
+    Output_files out;
+    write_vtu(out.open(dir + "/ascii.vtu"), bm.mesh, Vtu_encoding::ascii);
+    write_vtu(out.open(dir + "/raw.vtu"), bm.mesh, Vtu_encoding::raw);
+    if (zlib_available()) write_vtu(out.open(dir + "/zlib.vtu"), bm.mesh, Vtu_encoding::zlib);
+    write_msh(out.open(dir + "/ascii.msh"), bm.mesh, false);
+    write_msh(out.open(dir + "/binary.msh"), bm.mesh, true);
+    out.commit();
+    for (const auto& f : out.sizes()) CHECK(std::filesystem::file_size(f.first) == f.second);
+  }
+  CHECK(std::filesystem::file_size(dir + "/raw.vtu") > (std::size_t(1) << 20));
+  const Read_mesh ref = read_mesh_file(dir + "/ascii.vtu");
+  REQUIRE(ref.nodes.size() == bm.report.nodes);
+  REQUIRE(ref.quads.size() == bm.report.elements);
+  std::vector<std::string> names = {"raw.vtu", "ascii.msh", "binary.msh"};
+  if (zlib_available()) names.push_back("zlib.vtu");
+  for (const auto& n : names) {
+    INFO(n);
+    const Read_mesh r = read_mesh_file(dir + "/" + n);
+    REQUIRE(r.nodes.size() == ref.nodes.size());
+    REQUIRE(r.quads.size() == ref.quads.size());
+    bool same_nodes = true, same_quads = true;
+    for (std::size_t i = 0; i < r.nodes.size(); ++i) same_nodes &= r.nodes[i].x == ref.nodes[i].x && r.nodes[i].y == ref.nodes[i].y;
+    for (std::size_t i = 0; i < r.quads.size(); ++i) same_quads &= r.quads[i] == ref.quads[i];
+    CHECK(same_nodes);
+    CHECK(same_quads);
+  }
+  // The ASCII numbers are exact: the nodes are the mesh's own doubles.
+  std::size_t i = 0;
+  bool exact = true;
+  for (Vertex_index v : bm.mesh.vertices()) { exact &= ref.nodes[i].x == bm.mesh.point(v).x() && ref.nodes[i].y == bm.mesh.point(v).y(); ++i; }
+  CHECK(exact);
+  // Headers as VTK and gmsh expect them.
+  const std::string raw = slurp(dir + "/raw.vtu"), bin = slurp(dir + "/binary.msh");
+  CHECK(raw.find("header_type=\"UInt64\"") != std::string::npos);
+  CHECK(raw.find("<AppendedData encoding=\"raw\">\n_") != std::string::npos);
+  CHECK(raw.find("compressor") == std::string::npos);
+  CHECK(bin.rfind("$MeshFormat\n4.1 1 8\n", 0) == 0);
+  int one = 0;
+  std::memcpy(&one, bin.data() + 20, sizeof one);
+  CHECK(one == 1);
+  CHECK(bin.find("\"tooth0.right_fillet\"") != std::string::npos);
+  if (zlib_available()) {
+    const std::string z = slurp(dir + "/zlib.vtu");
+    CHECK(z.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos);
+    CHECK(z.size() < raw.size());
+  }
+  // The string versions hold the same bytes as the streamed files.
+  CHECK(mesh_vtu(bm.mesh, Vtu_encoding::raw) == raw);
+  CHECK(mesh_msh(bm.mesh, true) == bin);
+  CHECK(mesh_vtu(bm.mesh) == slurp(dir + "/ascii.vtu"));
+}
+
+TEST_CASE("writers: binary readers reject damaged files with the file's name", "[writers]") {
+  const Base_mesh bm = three_teeth(2);
+  const std::string dir = gq_test::temp_dir("damaged");
+  const std::string bin = mesh_msh(bm.mesh, true), raw = mesh_vtu(bm.mesh, Vtu_encoding::raw);
+  write_file_atomic(dir + "/cut.msh", bin.substr(0, bin.size() / 2));
+  write_file_atomic(dir + "/cut.vtu", raw.substr(0, raw.size() / 2));
+  CHECK_THROWS_WITH(read_mesh_file(dir + "/cut.msh"), Catch::Contains("cut.msh") && Catch::Contains("truncated"));
+  CHECK_THROWS_WITH(read_mesh_file(dir + "/cut.vtu"), Catch::Contains("cut.vtu") && Catch::Contains("past the end"));
+}
+
+TEST_CASE("writers: outputs are replaced together, only on success", "[writers]") {
+  const std::string dir = gq_test::temp_dir("outputs");
+  write_files_atomic({{dir + "/a.txt", "old a"}, {dir + "/b.txt", "old b"}});
+  {
+    // An exception after a.txt was written: neither file is replaced, no temporary file stays.
+    Output_files out;
+    out.open(dir + "/a.txt").write(std::string("new a"));
+    out.open(dir + "/b.txt").write(std::string(3u << 20, 'b')); // beyond the buffer: on disk
+    CHECK(files_in(dir) == 4);
+  }
+  CHECK(files_in(dir) == 2);
+  CHECK(slurp(dir + "/a.txt") == "old a");
+  CHECK(slurp(dir + "/b.txt") == "old b");
+  // A directory in the way of one target fails the set before anything is moved.
+  std::filesystem::create_directory(dir + "/c.txt");
+  {
+    Output_files out;
+    out.open(dir + "/a.txt").write(std::string("new a"));
+    out.open(dir + "/c.txt").write(std::string("c"));
+    CHECK_THROWS_WITH(out.commit(), Catch::Contains("c.txt") && Catch::Contains("directory"));
+  }
+  CHECK(slurp(dir + "/a.txt") == "old a");
+  CHECK(files_in(dir) == 3);
+  std::filesystem::remove(dir + "/c.txt");
+  {
+    Output_files out;
+    out.open(dir + "/a.txt").write(std::string("new a"));
+    Sink& b = out.open(dir + "/b.txt");
+    b.write(std::string(2u << 20, 'x'));
+    b.write(std::string("tail"));
+    b.patch(1, "YZ", 2);                    // already on disk
+    b.patch(b.position() - 2, "IL", 2);     // still buffered
+    out.commit();
+    REQUIRE(out.sizes().size() == 2);
+    CHECK(out.sizes()[1].second == (2u << 20) + 4);
+  }
+  CHECK(slurp(dir + "/a.txt") == "new a");
+  const std::string b = slurp(dir + "/b.txt");
+  CHECK(b.substr(0, 4) == "xYZx");
+  CHECK(b.substr(b.size() - 4) == "taIL");
+  CHECK(files_in(dir) == 2);
+}
+
+TEST_CASE("writers: SVG window and element-sized outlines", "[writers]") {
+  const Base_mesh bm = three_teeth(8);
+  Svg_options all;
+  const std::string svg = mesh_svg(bm.mesh, all);
+  CHECK(count(svg, "<polygon") == static_cast<int>(bm.report.elements));
+  // A window around the middle tooth's tip: fewer elements, each drawn larger.
+  Svg_options w;
+  w.window = std::array<double, 4>{-2.0, 30.0, 2.0, 33.0};
+  const std::size_t n = svg_element_count(bm.mesh, w);
+  CHECK(n > 10);
+  CHECK(n < bm.report.elements / 4);
+  const std::string part = mesh_svg(bm.mesh, w);
+  CHECK(count(part, "<polygon") == static_cast<int>(n));
+  CHECK(part.find("viewBox=\"0 0 1000.00 750.00\"") != std::string::npos);
+  // No outline is wider than a third of its element.
+  std::size_t p = 0;
+  bool thin = true;
+  while ((p = svg.find("stroke-width=\"", p)) != std::string::npos) {
+    p += 14;
+    const double sw = std::stod(svg.substr(p));
+    const auto q = svg.find("points=\"", p) + 8;
+    std::istringstream pts(svg.substr(q, svg.find('"', q) - q));
+    std::vector<std::pair<double, double>> c;
+    std::string xy;
+    while (pts >> xy) c.push_back({std::stod(xy), std::stod(xy.substr(xy.find(',') + 1))});
+    if (c.size() != 4) continue;
+    double a = 0;
+    for (int k = 0; k < 4; ++k) a += c[k].first * c[(k + 1) % 4].second - c[k].second * c[(k + 1) % 4].first;
+    thin &= sw <= std::sqrt(std::abs(a) / 2) / 3 + 0.02;
+  }
+  CHECK(thin);
+  w.window = std::array<double, 4>{1.0, 0.0, 0.0, 1.0};
+  CHECK_THROWS_WITH(mesh_svg(bm.mesh, w), Catch::Contains("x1 > x0"));
 }
