@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pkgs=(g++ cmake ninja-build ccache pkg-config libcgal-dev libeigen3-dev libboost-dev libgmp-dev libmpfr-dev
-      catch2 libcli11-dev libtoml11-dev nlohmann-json3-dev libbenchmark-dev python3 librsvg2-bin)
+      catch2 libcli11-dev libtoml11-dev nlohmann-json3-dev libbenchmark-dev python3 librsvg2-bin zlib1g-dev time)
 case "${1:-}" in
   --with-test-tools) pkgs+=(gmsh python3-vtk9 calculix-ccx) ;;
   --with-solver) pkgs+=(calculix-ccx) ;;
