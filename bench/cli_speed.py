@@ -114,6 +114,7 @@ def main():
     ap.add_argument("--gmsh-reps", type=int, default=1)
     ap.add_argument("--no-gmsh", action="store_true")
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "cli_speed"))
+    ap.add_argument("--no-quiet", action="store_true", help="do not pass --quiet (for gearquad builds before it existed)")
     ap.add_argument("--only", default="", help="comma-separated case names (e5, e6, refined, paper_mesh, paper_model)")
     a = ap.parse_args()
     gq = os.path.abspath(a.gearquad)
@@ -135,7 +136,7 @@ def main():
         walls, rss = [], []
         for _ in range(a.reps):
             shutil.rmtree(d, ignore_errors=True)
-            w, m, _ = timed([gq] + args + ["-o", d, "--quiet"])
+            w, m, _ = timed([gq] + args + ["-o", d] + ([] if a.no_quiet else ["--quiet"]))
             walls.append(w)
             rss.append(m)
         rep = json.load(open(os.path.join(d, "report.json")))
@@ -143,8 +144,9 @@ def main():
             elements = rep["mesh"]["elements"]
             nodes = rep["mesh"]["nodes"]
         else:
-            elements = rep["model"]["gear1"]["elements"] + rep["model"]["gear2"]["elements"]
-            nodes = rep["model"]["gear1"]["nodes"] + rep["model"]["gear2"]["nodes"]
+            bodies = [v for v in rep["model"].values() if isinstance(v, dict) and "elements" in v]
+            elements = sum(b["elements"] for b in bodies)
+            nodes = sum(b["nodes"] for b in bodies)
         sizes = {f: os.path.getsize(os.path.join(d, f)) for f in sorted(os.listdir(d)) if f != "report.json"}
         rows.append(dict(name=name, label=label, elements=elements, nodes=nodes, wall=statistics.median(walls),
                          walls=walls, rss=statistics.median(rss), sizes=sizes,
@@ -180,7 +182,7 @@ def main():
         for r in rows:
             if r["name"] in ("e5", "e6", "refined") and r["elements"] > 50000:
                 target = r["elements"]
-                key = round(target, -4)
+                key = round(math.log10(target))  # one gmsh mesh per order of magnitude
                 if key not in gm:
                     size = float("%.4g" % math.sqrt(k / target))
                     gm[key] = run_gmsh(size, a.gmsh_reps)
