@@ -184,7 +184,13 @@ def main():
                 target = r["elements"]
                 key = round(math.log10(target))  # one gmsh mesh per order of magnitude
                 if key not in gm:
+                    # Quads ~ k / size^2, with k drifting with the size: correct until within 5 %.
                     size = float("%.4g" % math.sqrt(k / target))
+                    for _ in range(3):
+                        trial = run_gmsh(size, 1)
+                        if abs(trial["elements"] / target - 1) <= 0.05:
+                            break
+                        size = float("%.4g" % (size * math.sqrt(trial["elements"] / target)))
                     gm[key] = run_gmsh(size, a.gmsh_reps)
                     print("gmsh size %g: %d quads, wall %s s, peak %.0f MB" % (
                         size, gm[key]["elements"], " ".join("%.1f" % w for w in gm[key]["walls"]),
