@@ -61,6 +61,7 @@ if command -v gmsh >/dev/null 2>&1; then
     check "awk '/^\\\$Nodes/{getline; print \$2; exit}' '$out/reread_$kind.msh' | grep -qx $n" "gmsh keeps all $n nodes ($kind)"
     check "[ \$(awk '/^\\\$Elements/{f=1; getline; next} /^\\\$EndElements/{f=0} f && NF==4 && \$1==2 && \$3==3 {s+=\$4} END{print s}' '$out/reread_$kind.msh') -eq $e ]" "gmsh keeps all $e quads ($kind)"
   done
+  check "cmp -s '$out/reread_binary.msh' '$out/reread_ascii.msh'" "gmsh's re-saves of the binary and the ASCII mesh.msh are identical (physical groups, entities, nodes, elements)"
   check "'$gq' quality '$out/reread_binary.msh' --json > '$out/q_gmsh.json' && python3 -c \"import json,sys; q=json.load(open('$out/q_gmsh.json')); r=json.load(open('$pp/report.json')); sys.exit(0 if q['elements']==r['mesh']['elements'] and abs(q['oddy_max']-r['quality']['oddy_max'])<1e-9*r['quality']['oddy_max'] else 1)\"" "gmsh's re-save (16 digits) of the binary mesh has our elements and f_O"
 else
   echo "skip: gmsh not installed"
