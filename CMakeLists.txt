@@ -49,7 +49,9 @@ add_library(gearquad
   src/argyris.cpp
   src/mesh_readers.cpp
   src/fe_model.cpp
-  src/fe_results.cpp
+  src/fe/calculix.cpp
+  src/fe/results.cpp
+  src/fe/plots.cpp
   src/writers.cpp
   src/mesh_writers.cpp
   src/svg.cpp

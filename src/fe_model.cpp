@@ -107,6 +107,18 @@ Model_numbering model_numbering(const Fe_model& m, Dialect d) {
   return n;
 }
 
+std::array<std::vector<std::size_t>, 2> model_node_ids(const Fe_model& m, Dialect d) {
+  const Model_numbering num = model_numbering(m, d);
+  std::array<std::vector<std::size_t>, 2> id;
+  for (int b = 0; b < 2; ++b) {
+    const Mesh& mesh = m.body[b].mesh;
+    id[b].assign(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), 0);
+    std::size_t k = num.node_offset[b];
+    for (Vertex_index v : mesh.vertices()) id[b][v.idx()] = ++k;
+  }
+  return id;
+}
+
 std::string write_inp(const Fe_model& m, Dialect d) {
   const bool ccx = d == Dialect::calculix;
   const Model_numbering num = model_numbering(m, d);
@@ -115,16 +127,12 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   o += "gearquad: spur gear pair, plane strain CPE4, units mm N MPa; " + std::string(ccx ? "CalculiX" : "Abaqus") +
        " dialect; method " + m.options.method + "; contact LINEAR penalty " + real(m.options.penalty) + " MPa/mm\n";
   // Nodes and their numbers.
-  std::array<std::vector<std::size_t>, 2> node_id;
+  const auto node_id = model_node_ids(m, d);
   o += "*NODE, NSET=NALL\n";
   for (int b = 0; b < 2; ++b) {
     const Mesh& mesh = m.body[b].mesh;
-    node_id[b].assign(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), 0);
-    std::size_t k = num.node_offset[b];
-    for (Vertex_index v : mesh.vertices()) {
-      node_id[b][v.idx()] = ++k;
-      o += std::to_string(k) + ", " + real20(mesh.point(v).x()) + ", " + real20(mesh.point(v).y()) + "\n";
-    }
+    for (Vertex_index v : mesh.vertices())
+      o += std::to_string(node_id[b][v.idx()]) + ", " + real20(mesh.point(v).x()) + ", " + real20(mesh.point(v).y()) + "\n";
   }
   const Vec2 c1 = m.body[0].pose.centre, c2 = m.body[1].pose.centre;
   auto ref_line = [&](std::size_t id, Vec2 c) {
@@ -144,7 +152,7 @@ std::string write_inp(const Fe_model& m, Dialect d) {
     for (Face_index f : mesh.faces()) {
       elem_id[b][f.idx()] = ++k;
       o += std::to_string(k);
-      for (Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) o += ", " + std::to_string(node_id[b][v.idx()]);
+      for (Vertex_index v : quad_vertices(mesh, f)) o += ", " + std::to_string(node_id[b][v.idx()]);
       o += "\n";
     }
   }

@@ -99,4 +99,8 @@ struct Model_numbering {
 };
 Model_numbering model_numbering(const Fe_model& model, Dialect dialect);
 
+/// The node number of each vertex of each body (indexed by Vertex_index::idx()), as write_inp
+/// numbers them; 0 for removed vertices.
+std::array<std::vector<std::size_t>, 2> model_node_ids(const Fe_model& model, Dialect dialect);
+
 } // namespace gearquad

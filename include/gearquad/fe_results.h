@@ -1,6 +1,7 @@
 // gearquad, stage 9b: solving the pair's model with CalculiX and reading its results (§5,
 // Table 4, Fig. 14-16), with Hertz's line-contact solution beside them.
 #pragma once
+#include "gearquad/calculix.h"
 #include "gearquad/fe_model.h"
 
 #include <string>
@@ -45,7 +46,8 @@ struct Fe_results {
 /// Writes DIR/model.inp (CalculiX dialect), runs `ccx` there and reads model.frd / model.dat.
 /// Throws Error naming the package when ccx is missing, or quoting ccx when it fails or its
 /// results are incomplete; nothing is returned half-read.
-Fe_results solve_with_calculix(const Fe_model& model, const std::string& dir);
+/// `ccx` chooses the program and its thread count (calculix.h).
+Fe_results solve_with_calculix(const Fe_model& model, const std::string& dir, const Ccx_options& ccx = {});
 
 /// Pictures: pressure along the flank against Hertz (Fig. 14a) and von Mises over gear 1 (Fig. 14b).
 std::string pressure_svg(const Fe_results& r);

@@ -1,0 +1,195 @@
+// Solving the pair with CalculiX (calculix.h) and post-processing its results: pressure along
+// the contact flank with a semi-ellipse fit, von Mises under the contact and at the fillets,
+// torque balance, Hertz beside them (fe_results.h).
+#include "gearquad/fe_results.h"
+#include "gearquad/error.h"
+#include "gearquad/writers.h"
+#include "gearquad/calculix.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+namespace gearquad {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+double curvature_radius(const Curve& c, double t) {
+  const double dt = 1e-5;
+  const double t0 = std::max(0.0, t - dt), t1 = std::min(1.0, t + dt);
+  const Vec2 a = c.tangent(t0), b = c.tangent(t1);
+  const double dtheta = std::atan2(cross(a, b), dot(a, b));
+  return std::abs((t1 - t0) * c.length() / dtheta);
+}
+
+} // namespace
+
+Hertz_result hertz_line_contact(const Fe_model& m) {
+  const Contact_point& cp = m.contact.contacts.front();
+  Hertz_result h;
+  const Curve& f1 = m.body[0].section.tooth.curve(Boundary_curve::right_profile);
+  const Curve& f2 = m.body[1].section.tooth.curve(Boundary_curve::right_profile);
+  h.radius1 = curvature_radius(f1, cp.t1);
+  h.radius2 = curvature_radius(f2, cp.t2);
+  h.effective_radius = h.radius1 * h.radius2 / (h.radius1 + h.radius2);
+  const int z1 = m.body[0].section.tooth.teeth;
+  const Vec2 n = rotate(f1.left_normal(cp.t1), m.contact.rotation1 - cp.tooth1 * 2 * pi / z1);
+  const double lever = std::abs(cross(cp.world - m.body[0].pose.centre, n));
+  h.normal_load = m.force_load ? norm(m.force) : m.torque / lever;
+  h.load_per_length = h.normal_load / m.facewidth;
+  h.e_star = m.youngs_modulus / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
+  h.half_width = std::sqrt(4.0 * h.load_per_length * h.effective_radius / (pi * h.e_star));
+  h.p_max = 2.0 * h.load_per_length / (pi * h.half_width);
+  return h;
+}
+
+Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const Ccx_options& ccx) {
+  require_ccx(ccx);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error("cannot create '" + dir + "': " + ec.message());
+  write_file_atomic(dir + "/model.inp", write_inp(m, Dialect::calculix));
+  for (const char* ext : {".frd", ".dat", ".sta", ".cvg"}) std::filesystem::remove(dir + "/model" + ext, ec);
+  const std::string log = run_ccx(dir, "model", ccx);
+  std::vector<std::string> frd;
+  try {
+    frd = read_lines(dir + "/model.frd");
+  } catch (const Error&) {
+    throw Error("CalculiX wrote no results file " + dir + "/model.frd");
+  }
+  Fe_results r;
+  r.ccx_log = log;
+  r.hertz = hertz_line_contact(m);
+  const Model_numbering num = model_numbering(m, Dialect::calculix);
+  const auto contact = frd_block(frd, "CONTACT");
+  const auto stress = frd_block(frd, "STRESS");
+  const auto forces = frd_block(frd, "FORC");
+  const auto id = model_node_ids(m, Dialect::calculix);
+  // Pressure along the contact flank of gear 1's tooth in contact.
+  const Contact_point& cp = m.contact.contacts.front();
+  const Mesh& m1 = m.body[0].mesh;
+  const Gear_maps M1 = gear_maps(m1, "the results of gear 1");
+  const double Lp = m.body[0].section.tooth.curve(Boundary_curve::right_profile).length();
+  for (Vertex_index v : m1.vertices()) {
+    const Boundary_param b = M1.boundary[v];
+    if (b.curve != static_cast<int>(Boundary_curve::right_profile) || b.tooth != cp.tooth1) continue;
+    Pressure_point pp;
+    pp.node = id[0][v.idx()];
+    pp.world = {m1.point(v).x(), m1.point(v).y()};
+    pp.s = (b.t - cp.t1) * Lp;
+    const auto it = contact.find(pp.node);
+    pp.pressure = it != contact.end() && it->second.size() >= 4 ? it->second[3] : 0.0;
+    r.pressure.push_back(pp);
+  }
+  if (r.pressure.empty()) throw Error("no flank nodes of gear 1's tooth " + std::to_string(cp.tooth1) + " in the model");
+  std::sort(r.pressure.begin(), r.pressure.end(), [](const Pressure_point& a, const Pressure_point& b) { return a.s < b.s; });
+  double s_lo = 1e300, s_hi = -1e300;
+  for (const auto& p : r.pressure) {
+    if (p.pressure > r.p_max) { r.p_max = p.pressure; r.s_at_p_max = p.s; }
+  }
+  if (!(r.p_max > 0)) throw Error("CalculiX reports no contact pressure on gear 1's flank: the contact did not close");
+  for (const auto& p : r.pressure)
+    if (p.pressure > 1e-3 * r.p_max) { s_lo = std::min(s_lo, p.s); s_hi = std::max(s_hi, p.s); }
+  r.width_nodes = s_hi - s_lo;
+  // Semi-ellipse p0 sqrt(1 - ((s - c)/b)^2) by least squares: p0 in closed form, (c, b) searched.
+  {
+    auto err = [&](double c, double b, double& p0) {
+      double num_ = 0, den = 0;
+      for (const auto& p : r.pressure) {
+        const double u = (p.s - c) / b, e = u * u < 1 ? std::sqrt(1 - u * u) : 0.0;
+        num_ += e * p.pressure; den += e * e;
+      }
+      p0 = den > 0 ? num_ / den : 0;
+      double s2 = 0;
+      for (const auto& p : r.pressure) {
+        const double u = (p.s - c) / b, e = u * u < 1 ? std::sqrt(1 - u * u) : 0.0;
+        s2 += (p.pressure - p0 * e) * (p.pressure - p0 * e);
+      }
+      return s2;
+    };
+    double best = 1e300, bc = r.s_at_p_max, bb = std::max(1e-3, 0.5 * r.width_nodes), p0 = r.p_max;
+    double dc = std::max(1e-3, 0.25 * r.width_nodes), db = 0.5 * bb;
+    for (int it = 0; it < 60; ++it) {
+      bool improved = false;
+      for (double c : {bc - dc, bc, bc + dc})
+        for (double b : {bb - db, bb, bb + db}) {
+          if (b <= 1e-6) continue;
+          double q;
+          const double e = err(c, b, q);
+          if (e < best) { best = e; bc = c; bb = b; p0 = q; improved = true; }
+        }
+      if (!improved) { dc *= 0.5; db *= 0.5; }
+    }
+    r.width_fit = 2 * bb;
+    r.p0_fit = p0;
+    r.centre_fit = bc;
+  }
+  // Element size where the flank is loaded.
+  {
+    std::set<std::size_t> loaded;
+    for (const auto& p : r.pressure) if (p.pressure > 1e-3 * r.p_max) loaded.insert(p.node);
+    double sum = 0;
+    int n = 0;
+    for (Face_index f : m1.faces()) {
+      bool touches = false;
+      for (Vertex_index v : quad_vertices(m1, f)) touches = touches || loaded.count(id[0][v.idx()]);
+      const std::array<Vec2, 4> q = quad_points(m1, f);
+      if (!touches) continue;
+      double a = 0;
+      for (int i = 0; i < 4; ++i) a += cross(q[i], q[(i + 1) % 4]);
+      sum += std::sqrt(0.5 * std::abs(a));
+      ++n;
+    }
+    r.avg_element_size_contact = n ? sum / n : 0;
+  }
+  // Von Mises at gear 1's nodes.
+  r.von_mises_nodes1.assign(m1.number_of_vertices() + m1.number_of_removed_vertices(), 0.0);
+  for (Vertex_index v : m1.vertices()) {
+    const auto it = stress.find(id[0][v.idx()]);
+    if (it == stress.end() || it->second.size() < 4) continue;
+    const auto& s = it->second;
+    const double vm = std::sqrt(0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) + (s[2] - s[0]) * (s[2] - s[0])) +
+                                3 * s[3] * s[3]);
+    r.von_mises_nodes1[v.idx()] = vm;
+  }
+  // Regions: within 1 mm of the contact point; within 1.5 mm of the ISO fillet points.
+  const Section& s1 = m.body[0].section;
+  const double rot = -cp.tooth1 * 2 * pi / s1.tooth.teeth;
+  const std::array<Vec2, 2> fillet_pts{
+      to_world(m.body[0].pose, rotate(s1.tooth.curve(Boundary_curve::right_fillet).point(iso6336_fillet_t(s1.tooth, right_flank)), rot)),
+      to_world(m.body[0].pose, rotate(s1.tooth.curve(Boundary_curve::left_fillet).point(iso6336_fillet_t(s1.tooth, left_flank)), rot))};
+  for (Vertex_index v : m1.vertices()) {
+    const Vec2 p{m1.point(v).x(), m1.point(v).y()};
+    const double vm = r.von_mises_nodes1[v.idx()];
+    if (norm(p - cp.world) < 1.0 && vm > r.von_mises_contact) {
+      r.von_mises_contact = vm;
+      r.von_mises_contact_at = p;
+      r.von_mises_contact_depth = norm(p - cp.world);
+    }
+    for (int k = 0; k < 2; ++k)
+      if (norm(p - fillet_pts[k]) < 1.5 && vm > r.von_mises_fillet[k]) { r.von_mises_fillet[k] = vm; r.von_mises_fillet_at[k] = p; }
+  }
+  // Gear 2's reaction torque about O2 from the nodal forces of its rim.
+  {
+    const Mesh& m2 = m.body[1].mesh;
+    const Vec2 c = m.body[1].pose.centre;
+    for (Vertex_index v : m2.vertices()) {
+      const auto it = forces.find(id[1][v.idx()]);
+      if (it == forces.end() || it->second.size() < 2) continue;
+      r.torque2 += cross(Vec2{m2.point(v).x(), m2.point(v).y()} - c, {it->second[0], it->second[1]});
+    }
+  }
+  // Rotation of O1 from the .dat file: the ROT node's first displacement, last time.
+  {
+    const auto refs = dat_block(read_lines(dir + "/model.dat"), "displacements (vx,vy,vz) for set REFS");
+    const auto it = refs.find(num.rot1);
+    if (it != refs.end()) r.rotation1 = it->second.at(0);
+  }
+  return r;
+}
+
+} // namespace gearquad
