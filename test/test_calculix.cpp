@@ -1,0 +1,80 @@
+// Running CalculiX without a shell, and the .frd/.dat readers, with stand-in programs (no ccx
+// needed).
+#include "test_common.h"
+
+#include "gearquad/calculix.h"
+#include "gearquad/error.h"
+
+#include <filesystem>
+#include <fstream>
+
+using namespace gearquad;
+
+namespace {
+
+std::string fake_program(const std::string& dir, const std::string& name, const std::string& body) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << "#!/bin/sh\n" << body;
+  std::filesystem::permissions(path, std::filesystem::perms::owner_all);
+  return path;
+}
+
+} // namespace
+
+TEST_CASE("calculix: the job runs in its directory without a shell, with paths holding spaces and quotes",
+          "[calculix]") {
+  const std::string root = gq_test::temp_dir("ccx run");
+  const std::string dir = root + "/it's a \"dir\" with spaces";
+  std::filesystem::create_directories(dir);
+  Ccx_options o;
+  o.program = fake_program(root, "fake ccx",
+                           "echo \"args: $1 $2\"; echo \"threads: $OMP_NUM_THREADS $CCX_NPROC_EQUATION_SOLVER\"; "
+                           "pwd; touch \"$2.frd\"; echo ' Job finished'\n");
+  o.threads = 2;
+  const std::string log = run_ccx(dir, "my model", o);
+  CHECK_THAT(log, Catch::Contains("args: -i my model"));
+  CHECK_THAT(log, Catch::Contains("threads: 2 2"));
+  CHECK_THAT(log, Catch::Contains(dir));
+  CHECK(std::filesystem::exists(dir + "/my model.frd"));
+  CHECK(std::filesystem::exists(dir + "/ccx.log"));
+}
+
+TEST_CASE("calculix: a missing, failing or unfinished program is an error quoting the log", "[calculix]") {
+  const std::string dir = gq_test::temp_dir("ccx_fail");
+  Ccx_options o;
+  o.program = dir + "/no such ccx";
+  CHECK_FALSE(ccx_available(o));
+  CHECK_THROWS_WITH(run_ccx(dir, "m", o), Catch::Contains("no such ccx") && Catch::Contains("not found"));
+  o.program = fake_program(dir, "failing", "echo '*ERROR in reading the input'; exit 3\n");
+  CHECK_THROWS_WITH(run_ccx(dir, "m", o), Catch::Contains("*ERROR in reading") && Catch::Contains("ccx.log"));
+  o.program = fake_program(dir, "silent", "echo 'nothing done'\n");
+  CHECK_THROWS_WITH(run_ccx(dir, "m", o), Catch::Contains("CalculiX failed"));
+  o.program = fake_program(dir, "fine", "echo ' Job finished'\n");
+  o.threads = 0;
+  CHECK_THROWS_WITH(run_ccx(dir, "m", o), Catch::Contains("threads"));
+}
+
+TEST_CASE("calculix: .frd and .dat blocks are read, the last one of each kind", "[calculix]") {
+  const std::vector<std::string> frd = {
+      "    1C",
+      " -4  DISP        4    1",
+      " -1         1 1.00000E+00 2.00000E+00 0.00000E+00",
+      " -3",
+      " -4  DISP        4    1",
+      " -1         1 3.00000E+00-4.00000E+00 0.00000E+00",
+      " -1         7 5.00000E-01 6.00000E+00 0.00000E+00",
+      " -3"};
+  const auto d = frd_block(frd, "DISP");
+  REQUIRE(d.size() == 2);
+  CHECK(d.at(1).at(0) == 3.0);
+  CHECK(d.at(1).at(1) == -4.0);
+  CHECK(d.at(7).at(1) == 6.0);
+  CHECK_THROWS_WITH(frd_block(frd, "STRESS"), Catch::Contains("no STRESS block"));
+  const std::vector<std::string> dat = {
+      " displacements (vx,vy,vz) for set REFS and time  0.5000000E+00", "", "      9  1.0E-03  2.0E-03  0.0E+00",
+      " displacements (vx,vy,vz) for set REFS and time  1.0000000E+00", "", "      9  4.0E-03  5.0E-03  0.0E+00",
+      " forces (fx,fy,fz) for set RIM and time  1.0000000E+00", "      9  7.0E+00  8.0E+00  0.0E+00"};
+  const auto r = dat_block(dat, "displacements (vx,vy,vz) for set REFS");
+  REQUIRE(r.count(9) == 1);
+  CHECK(r.at(9).at(0) == 4.0e-3);
+}
