@@ -4,4 +4,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --with-test-tools
 cd build
-ctest --output-on-failure -j2 --timeout 1200
+ctest --output-on-failure -j2 --timeout 1200 --no-tests=error

@@ -10,8 +10,23 @@ foreach(t ${GEARQUAD_TESTS})
   target_link_libraries(${t} PRIVATE gearquad gearquad_test_main)
   target_compile_definitions(${t} PRIVATE GEARQUAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                           GEARQUAD_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(${t} TEST_SPEC "~[sweep]")
+  # --warn NoTests: a ctest name that matches no Catch2 test fails instead of passing with
+  # "No tests ran". SKIP_RETURN_CODE 77: test_main.cpp's code for a [ccx] test without ccx.
+  catch_discover_tests(${t} TEST_SPEC "~[sweep]" EXTRA_ARGS --warn NoTests PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+
+# Every ctest name built from a Catch2 test runs exactly that test, and every Catch2 test has
+# one ctest name (a name with ';' was split by CMake into names that ran nothing and passed).
+set(GEARQUAD_TEST_BINARIES)
+foreach(t ${GEARQUAD_TESTS})
+  list(APPEND GEARQUAD_TEST_BINARIES $<TARGET_FILE:${t}>)
+endforeach()
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME test_names_run_one_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.py ${CMAKE_CTEST_COMMAND}
+                   ${PROJECT_BINARY_DIR} ${GEARQUAD_TEST_BINARIES})
+endif()
 
 if(GEARQUAD_BUILD_TOOLS)
   # End-to-end: the CLI on the example jobs and on bad inputs, and the outputs read back by

@@ -127,9 +127,34 @@ TEST_CASE("base mesh: the whole gear is an annulus", "[base_mesh]") {
 }
 
 TEST_CASE("base mesh: the paper's example, counts per patch", "[base_mesh]") {
-  // Paper: one tooth, nseg = 2: 136 elements and 165 nodes. Our automatic scheme gives the
-  // counts below on this geometry (see the README for the operation that differs and why).
-  Base_mesh bm = mesh_of(gq_test::paper_gear(), 1, 2);
-  INFO("elements " << bm.report.elements << ", nodes " << bm.report.nodes);
-  CHECK(bm.report.elements > 0);
+  // Paper, Fig. 11a: one tooth, nseg = 2, with n_II = n_III = 2 nseg, n_IV = 6 nseg, n_V = nseg:
+  // 136 elements and 165 nodes. Per patch (sides bottom x right, Table 1): A n18 x n15 = II x IV,
+  // B n19 x n6 = III x IV, C n20 x n16 = II x nseg, D n21 x n7 = III x nseg, E n22 x n20 =
+  // nseg x II, F n23 x n10 = nseg x III, G n13 x n17 and H n14 x n12 = nseg x V: 34 nseg^2.
+  for (int nseg : {2, 3}) {
+    Seeding_options o;
+    o.nseg = nseg;
+    o.counts_per_nseg = {2, 2, 6, 1};
+    Base_mesh bm = make_base_mesh(make_section(make_rack_tooth(gq_test::paper_gear()), 1), o);
+    INFO("nseg " << nseg << ": elements " << bm.report.elements << ", nodes " << bm.report.nodes);
+    const std::array<std::size_t, 8> per_nseg2{12, 12, 2, 2, 2, 2, 1, 1};
+    std::array<std::size_t, 8> per_patch{};
+    Mesh_maps M = mesh_maps(bm.mesh);
+    for (Face_index f : bm.mesh.faces()) {
+      REQUIRE(M.patch[f] >= 0);
+      REQUIRE(M.patch[f] < 8);
+      ++per_patch[M.patch[f]];
+    }
+    for (int p = 0; p < 8; ++p) {
+      INFO("patch " << patches()[p].name);
+      CHECK(per_patch[p] == per_nseg2[p] * nseg * nseg);
+    }
+    CHECK(bm.report.elements == 34u * nseg * nseg);
+    if (nseg == 2) {
+      CHECK(bm.report.elements == 136);
+      CHECK(bm.report.nodes == 165);
+    }
+    CHECK(bm.mesh.number_of_faces() == bm.report.elements);
+    CHECK(bm.mesh.number_of_vertices() == bm.report.nodes);
+  }
 }

@@ -53,9 +53,12 @@ TEST_CASE("curve: spline passes through its points", "[curve]") {
   const Curve s = Curve::spline(pts);
   CHECK(norm(s.start() - pts.front()) < 1e-14);
   CHECK(norm(s.end() - pts.back()) < 1e-14);
-  int hits = 0;
-  for (int i = 0; i <= 2000; ++i)
-    for (const auto& p : pts)
-      if (norm(s.point(i / 2000.0) - p) < 2e-3) { ++hits; break; }
-  CHECK(hits > 4);
+  // Every point is on the curve: the nearest of 20001 samples (spacing ~2e-4 of a length of
+  // about 3.4) is within half a spacing of it.
+  for (const auto& p : pts) {
+    double nearest = 1e300;
+    for (int i = 0; i <= 20000; ++i) nearest = std::min(nearest, norm(s.point(i / 20000.0) - p));
+    INFO("point " << p.x << ", " << p.y);
+    CHECK(nearest < 2e-4);
+  }
 }

@@ -175,7 +175,7 @@ TEST_CASE("fe model: bad jobs and missing or failing ccx give clear errors", "[f
   setenv("PATH", saved.c_str(), 1);
 }
 
-TEST_CASE("fe model: CalculiX solves the paper's pair; Hertz, torque balance, contact point", "[fe_model][ccx]") {
+TEST_CASE("fe model: CalculiX solves the paper's pair: Hertz, torque balance, contact point", "[fe_model][ccx]") {
   if (!ccx_installed()) { WARN("ccx not installed: skipped"); return; }
   const Fe_model& m = paper_model();
   const Fe_results r = solve_with_calculix(m, gq_test::temp_dir("solve_paper"));

@@ -46,19 +46,26 @@ TEST_CASE("smoothing: sliding boundary nodes stay on their curves", "[smoothing]
   Smoothing_options so;
   so.boundary = Boundary_motion::slide;
   const double before = compute_quality(m).oddy_avg;
+  std::vector<Point_3> at_start;
+  for (Vertex_index u : m.vertices()) at_start.push_back(m.point(u));
   const Smoothing_report r = smooth_oddy(m, run.base.section, so);
   CHECK(r.sliding_nodes > 50);
   Mesh_maps M = mesh_maps(m);
-  std::size_t moved = 0;
+  std::size_t moved = 0, border = 0, i = 0;
   for (Vertex_index u : m.vertices()) {
+    const Point_3 p0 = at_start[i++];
     if (!m.is_border(u, false)) continue;
+    ++border;
     const Boundary_param b = M.boundary[u];
     REQUIRE(b.curve >= 0);
     const Vec2 q = run.base.section.curve(b.tooth, static_cast<Boundary_curve>(b.curve)).point(b.t);
     CHECK(std::hypot(m.point(u).x() - q.x, m.point(u).y() - q.y) < 1e-9);
-    ++moved;
+    if (std::hypot(m.point(u).x() - p0.x(), m.point(u).y() - p0.y()) > 1e-6) ++moved;
   }
+  // The boundary nodes did slide (along their curves, checked above), not only stay.
+  INFO("moved " << moved << " of " << border << " boundary nodes; sliding " << r.sliding_nodes);
   CHECK(moved > 0);
+  CHECK(moved >= static_cast<std::size_t>(r.sliding_nodes) / 4);
   CHECK(check_mesh(m).inverted == 0);
   CHECK(compute_quality(m).oddy_avg < before);
 }
