@@ -46,6 +46,72 @@ bool parse_double(const std::string& s, double& v) {
 
 std::string where(const Profile_points& pp, int line) { return pp.source + ":" + std::to_string(line); }
 
+std::string source_name(const Profile_points& pp) { return pp.source.empty() ? "profile points" : pp.source; }
+
+// The CSV line of point k of curve slot s when the points were read from a file (the reader
+// fills `line` beside `points`), else 0: points built in code have no lines.
+int line_of(const Profile_points& pp, int s, int k) {
+  const auto& c = pp.curves[s];
+  return c.line.size() == c.points.size() && k >= 0 && k < static_cast<int>(c.line.size()) ? c.line[k] : 0;
+}
+
+// Where point k of curve slot s is, for messages: "file.csv:12", or "source: left_profile
+// point 3 (counting from 0)" for points built in code.
+std::string where_point(const Profile_points& pp, int s, int k) {
+  const int l = line_of(pp, s, k);
+  if (l > 0) return where(pp, l);
+  return source_name(pp) + ": " + slot_name(s) + " point " + std::to_string(k) + " (counting from 0)";
+}
+
+// The first pair of crossing edges of the closed loop (edge i from loop[i] to loop[i + 1]), or
+// {-1, -1} when the loop is simple. detail::first_self_crossing tests the adjacent pair
+// (0, n - 1) at the wrong shared vertex and reports it as folding back whenever edge 0 crosses
+// nothing else, so the pair is searched here; adjacent edges count only when they fold back
+// onto each other (collinear, the other ends on the same side of the shared vertex).
+std::pair<int, int> crossing_edges(const std::vector<Vec2>& loop) {
+  if (detail::first_self_crossing(loop).first < 0) return {-1, -1};
+  using detail::Point_2;
+  using detail::Segment_2;
+  const std::size_t n = loop.size();
+  std::vector<Point_2> p;
+  for (const auto& v : loop) p.push_back(detail::to_cgal(v));
+  auto folds = [&](const Point_2& a, const Point_2& c, const Point_2& b) { // edges a-c and c-b
+    return CGAL::collinear(a, c, b) && CGAL::angle(a, c, b) == CGAL::ACUTE;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Segment_2 si(p[i], p[(i + 1) % n]);
+    if (si.is_degenerate()) return {static_cast<int>(i), static_cast<int>(i)};
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Segment_2 sj(p[j], p[(j + 1) % n]);
+      if (j == i + 1) {
+        if (folds(p[i], p[j], p[(j + 1) % n])) return {static_cast<int>(i), static_cast<int>(j)};
+      } else if (i == 0 && j == n - 1) {
+        if (folds(p[1], p[0], p[n - 1])) return {static_cast<int>(i), static_cast<int>(j)};
+      } else if (CGAL::do_intersect(si, sj)) {
+        return {static_cast<int>(i), static_cast<int>(j)};
+      }
+    }
+  }
+  return {0, 0};
+}
+
+// Points built in code are not checked by the reader: the same checks here, by point index.
+void check_points(const Profile_points& pp) {
+  for (int s = 0; s < 5; ++s) {
+    const auto& c = pp.curves[s];
+    if (c.points.size() < 2)
+      throw Error(source_name(pp) + ": curve " + slot_name(s) + " needs at least two points, has " +
+                  std::to_string(c.points.size()));
+    for (std::size_t k = 0; k < c.points.size(); ++k) {
+      const Vec2& p = c.points[k];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y))
+        throw Error(where_point(pp, s, static_cast<int>(k)) + ": x and y must be finite numbers (mm)");
+      if (k > 0 && p == c.points[k - 1])
+        throw Error(where_point(pp, s, static_cast<int>(k)) + ": repeats the previous point of " + slot_name(s));
+    }
+  }
+}
+
 } // namespace
 
 Profile_points read_profile_csv(const std::string& path) {
@@ -94,22 +160,27 @@ Profile_points read_profile_csv(const std::string& path) {
 
 Tooth make_profile_tooth(const Profile_points& pp_in, const Profile_tooth_params& prm) {
   if (prm.teeth < 3) throw Error("teeth = " + std::to_string(prm.teeth) + ": a profile tooth needs the tooth number z >= 3 for its rim sides");
+  if (!std::isfinite(prm.rim_inner_radius) || prm.rim_inner_radius < 0)
+    throw Error("rim_inner_radius = " + std::to_string(prm.rim_inner_radius) +
+                " mm: give a finite radius > 0, or 0 for the root radius minus the tooth height");
+  check_points(pp_in);
   Profile_points pp = pp_in;
   auto& LF = pp.curves[0]; auto& LP = pp.curves[1]; auto& TL = pp.curves[2];
   auto& RP = pp.curves[3]; auto& RF = pp.curves[4];
-  auto join = [&](Profile_points::Curve_points& a, bool a_end, Profile_points::Curve_points& b, const char* an, const char* bn) {
+  auto join = [&](Profile_points::Curve_points& a, bool a_end, int b_slot, const char* an, const char* bn) {
+    Profile_points::Curve_points& b = pp.curves[b_slot];
     Vec2& pa = a_end ? a.points.back() : a.points.front();
     Vec2& pb = b.points.front();
     if (norm(pa - pb) > join_tolerance)
-      throw Error(where(pp, b.line.front()) + ": " + bn + " must start where " + an + (a_end ? " ends" : " starts") +
+      throw Error(where_point(pp, b_slot, 0) + ": " + bn + " must start where " + an + (a_end ? " ends" : " starts") +
                   " (gap " + std::to_string(norm(pa - pb)) + " mm); curves run top_land left to right, "
                   "profiles from the tip down, fillets from the profile to the rim side");
     pb = pa;
   };
-  join(TL, false, LP, "top_land", "left_profile");
-  join(TL, true, RP, "top_land", "right_profile");
-  join(LP, true, LF, "left_profile", "left_fillet");
-  join(RP, true, RF, "right_profile", "right_fillet");
+  join(TL, false, 1, "top_land", "left_profile");
+  join(TL, true, 3, "top_land", "right_profile");
+  join(LP, true, 0, "left_profile", "left_fillet");
+  join(RP, true, 4, "right_profile", "right_fillet");
 
   // Fillets end on the rim sides: radial lines at -/+ pi / z.
   const double side = pi / prm.teeth;
@@ -117,16 +188,16 @@ Tooth make_profile_tooth(const Profile_points& pp_in, const Profile_tooth_params
   Vec2& p6 = RF.points.back();
   auto off_line = [](const Vec2& p, double beta) { return std::abs(p.x * std::cos(beta) - p.y * std::sin(beta)); };
   if (off_line(p5, -side) > join_tolerance || p5.y <= 0)
-    throw Error(where(pp, LF.line.back()) + ": left_fillet must end on the left rim side (the radial line at -180/z = " +
+    throw Error(where_point(pp, 0, static_cast<int>(LF.points.size()) - 1) + ": left_fillet must end on the left rim side (the radial line at -180/z = " +
                 std::to_string(-180.0 / prm.teeth) + " deg from the tooth axis); it is " +
                 std::to_string(off_line(p5, -side)) + " mm off");
   if (off_line(p6, side) > join_tolerance || p6.y <= 0)
-    throw Error(where(pp, RF.line.back()) + ": right_fillet must end on the right rim side (the radial line at +180/z = " +
+    throw Error(where_point(pp, 4, static_cast<int>(RF.points.size()) - 1) + ": right_fillet must end on the right rim side (the radial line at +180/z = " +
                 std::to_string(180.0 / prm.teeth) + " deg from the tooth axis); it is " +
                 std::to_string(off_line(p6, side)) + " mm off");
   const double r5 = norm(p5), r6 = norm(p6);
   if (std::abs(r5 - r6) > join_tolerance)
-    throw Error(where(pp, RF.line.back()) + ": the fillets must end at the same radius so that teeth can share rim sides "
+    throw Error(where_point(pp, 4, static_cast<int>(RF.points.size()) - 1) + ": the fillets must end at the same radius so that teeth can share rim sides "
                 "(left " + std::to_string(r5) + " mm, right " + std::to_string(r6) + " mm)");
   const double rf = 0.5 * (r5 + r6);
   p5 = from_polar_y(rf, -side);
@@ -145,41 +216,61 @@ Tooth make_profile_tooth(const Profile_points& pp_in, const Profile_tooth_params
                 std::to_string(rf) + " mm");
   {
     std::vector<Vec2> loop;
-    std::vector<int> lines;
-    auto add = [&](const Profile_points::Curve_points& c, bool rev, bool skip_first) {
-      const int n = static_cast<int>(c.points.size());
-      for (int i = skip_first ? 1 : 0; i < n; ++i) {
-        const int k = rev ? n - 1 - i : i;
+    struct Origin { int slot, k; }; // the given point behind each loop point; slot -1 for the rim
+    std::vector<Origin> origin;
+    auto add = [&](int slot, bool rev, bool skip_first, int first = 0, int past = -1) {
+      const auto& c = pp.curves[slot];
+      const int n = past < 0 ? static_cast<int>(c.points.size()) : past;
+      for (int i = (skip_first ? 1 : 0) + first; i < n; ++i) {
+        const int k = rev ? n - 1 - i + first : i;
         loop.push_back(c.points[k]);
-        lines.push_back(c.line[k]);
+        origin.push_back({slot, k});
       }
     };
-    add(TL, true, false);   // P2 .. P1
-    add(LP, false, true);   // .. P3
-    add(LF, false, true);   // .. P5
-    loop.push_back(from_polar_y(r_rim, -side)); lines.push_back(0);
-    loop.push_back(from_polar_y(r_rim, side)); lines.push_back(0);
-    add(RF, true, false);   // P6 .. P4
-    const Profile_points::Curve_points rp_inner{{RP.points.begin() + 1, RP.points.end() - 1},
-                                                {RP.line.begin() + 1, RP.line.end() - 1}};
-    add(rp_inner, true, false);
-    const auto hit = detail::first_self_crossing(loop);
+    add(2, true, false);   // top_land, P2 .. P1
+    add(1, false, true);   // left_profile, .. P3
+    add(0, false, true);   // left_fillet, .. P5
+    loop.push_back(from_polar_y(r_rim, -side)); origin.push_back({-1, 0});
+    loop.push_back(from_polar_y(r_rim, side)); origin.push_back({-1, 0});
+    add(4, true, false);   // right_fillet, P6 .. P4
+    add(3, true, false, 1, static_cast<int>(RP.points.size()) - 1); // right_profile without its ends
+    const auto hit = crossing_edges(loop);
     if (hit.first >= 0) {
-      int l = std::max(lines[hit.first], lines[(hit.first + 1) % loop.size()]);
-      l = std::max({l, lines[hit.second], lines[(hit.second + 1) % loop.size()]});
-      throw Error(l > 0 ? where(pp, l) + ": the profile crosses itself here (or folds back); points must trace a simple outline"
-                        : pp.source + ": the profile crosses the rim; lower rim_inner_radius");
+      // From a CSV: the latest line of the two crossing segments' points (the line that causes
+      // it). Points built in code: both segments, by curve and point index.
+      const std::size_t ends[] = {static_cast<std::size_t>(hit.first), (hit.first + 1) % loop.size(),
+                                  static_cast<std::size_t>(hit.second), (hit.second + 1) % loop.size()};
+      int l = 0;
+      bool all_lines = true, any_given = false;
+      for (std::size_t e : ends) {
+        const Origin o = origin[e];
+        if (o.slot < 0) continue;
+        any_given = true;
+        const int line = line_of(pp, o.slot, o.k);
+        all_lines = all_lines && line > 0;
+        l = std::max(l, line);
+      }
+      if (!any_given) throw Error(source_name(pp) + ": the profile crosses the rim; lower rim_inner_radius");
+      if (all_lines)
+        throw Error(where(pp, l) + ": the profile crosses itself here (or folds back); points must trace a simple outline");
+      auto name = [&](std::size_t e) {
+        const Origin o = origin[e];
+        return o.slot < 0 ? std::string("the rim") : std::string(slot_name(o.slot)) + " point " + std::to_string(o.k);
+      };
+      throw Error(source_name(pp) + ": the profile crosses itself (or folds back) between " + name(ends[0]) + " .. " +
+                  name(ends[1]) + " and " + name(ends[2]) + " .. " + name(ends[3]) +
+                  " (points counted from 0); points must trace a simple outline");
     }
     // Counter-clockwise is required: curves given in the wrong order give a clockwise loop.
     std::vector<detail::Point_2> cg;
     for (const auto& p : loop) cg.push_back(detail::to_cgal(p));
     if (CGAL::orientation_2(cg.begin(), cg.end(), detail::K()) != CGAL::COUNTERCLOCKWISE)
-      throw Error(pp.source + ": the outline runs clockwise: give top_land from left to right and the left flank at x < 0");
+      throw Error(source_name(pp) + ": the outline runs clockwise: give top_land from left to right and the left flank at x < 0");
   }
 
   Tooth t;
   t.from_points = true;
-  t.description = "profile " + pp.source + ", z = " + std::to_string(prm.teeth);
+  t.description = "profile " + source_name(pp) + ", z = " + std::to_string(prm.teeth);
   t.teeth = prm.teeth;
   t.root_radius = rf;
   t.tip_radius = r_tip;
@@ -200,7 +291,7 @@ Tooth make_profile_tooth(const Profile_points& pp_in, const Profile_tooth_params
   t.pitch_radius = 0.5 * (rf + r_tip);
   const std::string bad = check_tooth_simple(t, 128);
   if (!bad.empty())
-    throw Error(pp.source + ": the spline through the points intersects itself (" + bad + "); add points where the outline turns sharply");
+    throw Error(source_name(pp) + ": the spline through the points intersects itself (" + bad + "); add points where the outline turns sharply");
   return t;
 }
 

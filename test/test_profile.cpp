@@ -90,3 +90,60 @@ TEST_CASE("profile: bad files name the first bad line", "[profile]") {
   CHECK_THROWS_WITH(make_profile_tooth(read_profile_csv(write(dir, "g.csv", gap)), {30, 0.0}),
                     Catch::Contains("g.csv:24") && Catch::Contains("must start where top_land starts"));
 }
+
+namespace {
+// Profile points built in code, as a library user would: no CSV, no line numbers.
+Profile_points points_of(const Tooth& t, int n) {
+  Profile_points pp;
+  const Boundary_curve cs[] = {Boundary_curve::left_fillet, Boundary_curve::left_profile, Boundary_curve::top_land,
+                               Boundary_curve::right_profile, Boundary_curve::right_fillet};
+  for (int s = 0; s < 5; ++s)
+    for (int i = 0; i <= n; ++i) pp.curves[s].points.push_back(t.curve(cs[s]).point(static_cast<double>(i) / n));
+  return pp;
+}
+} // namespace
+
+TEST_CASE("profile: points built in code (no CSV lines) make a tooth or errors naming the point", "[profile]") {
+  // Regression: make_profile_tooth read the CSV line numbers that only read_profile_csv fills
+  // and crashed on points built in code.
+  const Tooth ref = make_rack_tooth(gq_test::paper_gear());
+  const Profile_points good = points_of(ref, 20);
+  const Tooth t = make_profile_tooth(good, {30, 0.0});
+  CHECK(t.from_points);
+  for (int i = 1; i <= 8; ++i) CHECK(norm(t.P[i] - ref.P[i]) < 1e-9);
+  CHECK(check_tooth_simple(t, 200).empty());
+
+  Profile_points crossed = good;
+  crossed.curves[1].points[10] = {2.5, 30.0}; // left_profile across the tooth and its right flank
+  CHECK_THROWS_WITH(make_profile_tooth(crossed, {30, 0.0}),
+                    Catch::Contains("profile points: the profile crosses itself") && Catch::Contains("left_profile point 10"));
+  crossed.source = "my tooth";
+  CHECK_THROWS_WITH(make_profile_tooth(crossed, {30, 0.0}), Catch::Contains("my tooth: the profile crosses") && Catch::Contains("left_profile point 10"));
+
+  Profile_points gap = good;
+  gap.curves[1].points[0] = {-0.8, 31.9};
+  CHECK_THROWS_WITH(make_profile_tooth(gap, {30, 0.0}),
+                    Catch::Contains("left_profile point 0") && Catch::Contains("must start where top_land starts"));
+  CHECK_THROWS_WITH(make_profile_tooth(good, {24, 0.0}), Catch::Contains("right_fillet") || Catch::Contains("left_fillet"));
+  CHECK_THROWS_WITH(make_profile_tooth(good, {24, 0.0}), Catch::Contains("point 20") && Catch::Contains("rim side"));
+
+  Profile_points few = good;
+  few.curves[3].points.resize(1);
+  CHECK_THROWS_WITH(make_profile_tooth(few, {30, 0.0}), Catch::Contains("right_profile needs at least two points"));
+  Profile_points none;
+  CHECK_THROWS_WITH(make_profile_tooth(none, {30, 0.0}), Catch::Contains("left_fillet needs at least two points"));
+  Profile_points nan = good;
+  nan.curves[2].points[3].y = std::nan("");
+  CHECK_THROWS_WITH(make_profile_tooth(nan, {30, 0.0}), Catch::Contains("top_land point 3") && Catch::Contains("finite"));
+  Profile_points twice = good;
+  twice.curves[4].points[5] = twice.curves[4].points[4];
+  CHECK_THROWS_WITH(make_profile_tooth(twice, {30, 0.0}), Catch::Contains("right_fillet point 5") && Catch::Contains("repeats"));
+  CHECK_THROWS_WITH(make_profile_tooth(good, {30, std::nan("")}), Catch::Contains("rim_inner_radius"));
+  CHECK_THROWS_WITH(make_profile_tooth(good, {30, -1.0}), Catch::Contains("rim_inner_radius"));
+
+  // Points read from a CSV and then changed in code: the changed curve is named by index.
+  const std::string dir = gq_test::temp_dir("profile_mixed");
+  Profile_points mixed = read_profile_csv(write(dir, "m.csv", tooth_csv(ref, 20)));
+  mixed.curves[1].points.insert(mixed.curves[1].points.begin() + 10, Vec2{2.5, 30.0});
+  CHECK_THROWS_WITH(make_profile_tooth(mixed, {30, 0.0}), Catch::Contains("m.csv: the profile crosses") && Catch::Contains("left_profile point 10"));
+}
