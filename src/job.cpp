@@ -3,8 +3,14 @@
 
 #include <toml.hpp>
 
+#include <charconv>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <set>
+#include <sstream>
+#include <vector>
 
 namespace gearquad {
 namespace {
@@ -21,27 +27,116 @@ void check_keys(const toml::value& t, const std::string& where, const std::set<s
     }
 }
 
+constexpr std::size_t max_job_bytes = std::size_t(16) << 20;
+constexpr int max_toml_nesting = 64;
+
+// The 1-based line where arrays and inline tables (brackets and braces outside strings and
+// comments) first nest deeper than `limit`, or 0. Table headers count as brackets too, which
+// adds at most 2. Unbalanced text is left to the parser's own message.
+int toml_nesting_beyond(const std::string& s, int limit) {
+  int depth = 0, line = 1;
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = s[i];
+    if (c == '\n') { ++line; continue; }
+    if (c == '#') { // comment to the end of the line
+      while (i + 1 < n && s[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      const bool multi = i + 2 < n && s[i + 1] == c && s[i + 2] == c;
+      const bool basic = c == '"';
+      i += multi ? 3 : 1;
+      for (; i < n; ++i) {
+        if (s[i] == '\n') {
+          ++line;
+          if (!multi) break; // an unterminated one-line string: the parser reports it
+        }
+        if (basic && s[i] == '\\') { if (i + 1 < n && s[i + 1] == '\n') ++line; ++i; continue; }
+        if (s[i] == c && (!multi || (i + 2 < n && s[i + 1] == c && s[i + 2] == c))) {
+          if (multi) { i += 2; while (i + 1 < n && s[i + 1] == c) ++i; } // up to two quotes may end the content
+          break;
+        }
+      }
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      if (++depth > limit) return line;
+    } else if (c == ']' || c == '}') {
+      if (depth > 0) --depth;
+    }
+  }
+  return 0;
+}
+
 const toml::value* find_key(const toml::value& t, const std::string& key) {
   const auto& tab = t.as_table();
   const auto it = tab.find(key);
   return it == tab.end() ? nullptr : &it->second;
 }
 
-double as_number(const toml::value& v, const std::string& name) {
-  if (v.is_floating()) return v.as_floating();
-  if (v.is_integer()) return static_cast<double>(v.as_integer());
-  throw Error("job key '" + name + "' must be a number");
+// The shortest text that reads back as v ("inf", "nan" for those).
+std::string show(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[64];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
 }
 
-void get(const toml::value& t, const std::string& where, const std::string& key, double& out) {
-  if (const auto* v = find_key(t, key)) out = as_number(*v, where + "." + key);
-}
-
-void get(const toml::value& t, const std::string& where, const std::string& key, int& out) {
-  if (const auto* v = find_key(t, key)) {
-    if (!v->is_integer()) throw Error("job key '" + where + "." + key + "' must be an integer");
-    out = static_cast<int>(v->as_integer());
+// The range a number read from the job must lie in: [lo, hi], an end open when *_open.
+struct Range {
+  double lo, hi;
+  bool lo_open = false, hi_open = false;
+  const char* unit = "";
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); // false for nan
   }
+  std::string text() const {
+    std::string t = std::string(lo_open ? "(" : "[") + show(lo) + ", " + show(hi) + (hi_open ? ")" : "]");
+    if (*unit) t += std::string(" ") + unit;
+    return t;
+  }
+};
+constexpr double inf = std::numeric_limits<double>::infinity();
+Range positive(double hi, const char* unit) { return {0.0, hi, true, false, unit}; }
+Range at_least_zero(double hi, const char* unit) { return {0.0, hi, false, false, unit}; }
+Range symmetric(double m, const char* unit) { return {-m, m, false, false, unit}; }
+
+double as_number(const toml::value& v, const std::string& name) {
+  double x;
+  if (v.is_floating()) x = v.as_floating();
+  else if (v.is_integer()) x = static_cast<double>(v.as_integer());
+  else throw Error("job key '" + name + "' must be a number");
+  if (!std::isfinite(x)) throw Error("job key '" + name + "' = " + show(x) + ": must be a finite number");
+  return x;
+}
+
+double checked(double x, const std::string& name, const Range& r, const std::string& why = "") {
+  if (!r.contains(x))
+    throw Error("job key '" + name + "' = " + show(x) + ": must lie in " + r.text() + (why.empty() ? "" : "; " + why));
+  return x;
+}
+
+void get(const toml::value& t, const std::string& where, const std::string& key, double& out, const Range& r,
+         const std::string& why = "") {
+  if (const auto* v = find_key(t, key)) out = checked(as_number(*v, where + "." + key), where + "." + key, r, why);
+}
+
+// An integer in [lo, hi]; TOML integers are 64-bit, so values that do not fit are refused
+// here instead of being truncated (teeth = 4294967326 was read as 30).
+int as_int(const toml::value& v, const std::string& name, long long lo, long long hi, const std::string& why = "") {
+  if (!v.is_integer()) throw Error("job key '" + name + "' must be an integer");
+  const long long x = v.as_integer();
+  if (x < lo || x > hi)
+    throw Error("job key '" + name + "' = " + std::to_string(x) + ": give an integer from " + std::to_string(lo) +
+                " to " + std::to_string(hi) + (why.empty() ? "" : "; " + why));
+  return static_cast<int>(x);
+}
+
+void get(const toml::value& t, const std::string& where, const std::string& key, int& out, long long lo, long long hi,
+         const std::string& why = "") {
+  if (const auto* v = find_key(t, key)) out = as_int(*v, where + "." + key, lo, hi, why);
 }
 
 void get(const toml::value& t, const std::string& where, const std::string& key, std::string& out) {
@@ -52,19 +147,31 @@ void get(const toml::value& t, const std::string& where, const std::string& key,
 }
 
 // A number, or [left, right] for asymmetric teeth.
-void get_per_flank(const toml::value& t, const std::string& where, const std::string& key, double& left, double& right) {
+void get_per_flank(const toml::value& t, const std::string& where, const std::string& key, double& left, double& right,
+                   const Range& r) {
   const auto* v = find_key(t, key);
   if (!v) return;
   const std::string name = where + "." + key;
   if (v->is_array()) {
     const auto& a = v->as_array();
     if (a.size() != 2) throw Error("job key '" + name + "' must be a number or [left, right]");
-    left = as_number(a[0], name + "[0]");
-    right = as_number(a[1], name + "[1]");
+    left = checked(as_number(a[0], name + "[0]"), name + "[0]", r);
+    right = checked(as_number(a[1], name + "[1]"), name + "[1]", r);
   } else {
-    left = right = as_number(*v, name);
+    left = right = checked(as_number(*v, name), name, r);
   }
 }
+
+// Bounds of the job's numbers. Lengths in mm; the bounds are far beyond any gear (a 10 m
+// module) and keep every derived number finite; the geometry checks the real limits (pointed
+// teeth, fillets, ...) with its own messages.
+constexpr double max_length = 1e6;                  // mm
+constexpr long long max_teeth = 100000;
+constexpr long long max_count = 100000;             // nseg, divisions (the seeding refuses meshes too large for memory)
+constexpr int max_area_level = 10;                  // each level halves the element size: 1/1024 of the base element
+constexpr int max_sweeps = 10000;
+const std::string level_why = "each level halves the element size (level 10: 1/1024 of the base element); "
+                              "for finer elements raise mesh.nseg";
 
 Gear_spec read_gear(const toml::value& g, const std::string& where, const std::filesystem::path& dir) {
   Gear_spec s;
@@ -74,41 +181,40 @@ Gear_spec read_gear(const toml::value& g, const std::string& where, const std::f
     get(g, where, "profile_csv", s.profile_csv);
     const std::filesystem::path p(s.profile_csv);
     if (p.is_relative()) s.profile_csv = (dir / p).lexically_normal().string();
-    get(g, where, "teeth", s.profile.teeth);
-    get(g, where, "rim_inner_radius", s.profile.rim_inner_radius);
-    get(g, where, "facewidth", s.facewidth);
+    get(g, where, "teeth", s.profile.teeth, 1, max_teeth);
+    get(g, where, "rim_inner_radius", s.profile.rim_inner_radius, at_least_zero(max_length, "mm"), "0 picks the default");
+    get(g, where, "facewidth", s.facewidth, positive(max_length, "mm"));
     if (!find_key(g, "teeth")) throw Error("job key '" + where + ".teeth' is required with profile_csv (the tooth number z)");
     return s;
   }
   check_keys(g, where, {"module", "teeth", "pressure_angle", "fillet_radius_coef", "addendum_coef", "dedendum_coef",
                         "profile_shift", "thinning", "rim_inner_radius", "min_rim_thickness_coef", "facewidth"});
   auto& r = s.rack;
-  get(g, where, "module", r.module);
-  get(g, where, "teeth", r.teeth);
-  get_per_flank(g, where, "pressure_angle", r.flank[0].pressure_angle_deg, r.flank[1].pressure_angle_deg);
-  get_per_flank(g, where, "fillet_radius_coef", r.flank[0].fillet_radius_coef, r.flank[1].fillet_radius_coef);
-  get(g, where, "addendum_coef", r.addendum_coef);
-  get(g, where, "dedendum_coef", r.dedendum_coef);
-  get(g, where, "profile_shift", r.profile_shift);
-  get(g, where, "thinning", r.thinning);
-  get(g, where, "rim_inner_radius", r.rim_inner_radius);
-  get(g, where, "min_rim_thickness_coef", r.min_rim_thickness_coef);
-  get(g, where, "facewidth", s.facewidth);
+  get(g, where, "module", r.module, positive(1e4, "mm"));
+  get(g, where, "teeth", r.teeth, 1, max_teeth);
+  get_per_flank(g, where, "pressure_angle", r.flank[0].pressure_angle_deg, r.flank[1].pressure_angle_deg,
+                {0.0, 90.0, true, true, "deg"});
+  get_per_flank(g, where, "fillet_radius_coef", r.flank[0].fillet_radius_coef, r.flank[1].fillet_radius_coef,
+                at_least_zero(100.0, "x module"));
+  get(g, where, "addendum_coef", r.addendum_coef, positive(100.0, "x module"));
+  get(g, where, "dedendum_coef", r.dedendum_coef, positive(100.0, "x module"));
+  get(g, where, "profile_shift", r.profile_shift, symmetric(100.0, "x module"));
+  get(g, where, "thinning", r.thinning, at_least_zero(max_length, "mm"));
+  get(g, where, "rim_inner_radius", r.rim_inner_radius, at_least_zero(max_length, "mm"), "0 picks the default");
+  get(g, where, "min_rim_thickness_coef", r.min_rim_thickness_coef, at_least_zero(100.0, "x module"));
+  get(g, where, "facewidth", s.facewidth, positive(max_length, "mm"));
   return s;
 }
 
 void read_mesh(const toml::value& m, Seeding_options& o) {
   check_keys(m, "mesh", {"nseg", "divisions", "counts_per_nseg"});
-  get(m, "mesh", "nseg", o.nseg);
+  get(m, "mesh", "nseg", o.nseg, 1, max_count);
   if (const auto* c = find_key(m, "counts_per_nseg")) {
     if (!c->is_table()) throw Error("job key 'mesh.counts_per_nseg' must be a table like { II = 2, III = 2, IV = 6, V = 1 }");
     check_keys(*c, "mesh.counts_per_nseg", {"II", "III", "IV", "V"});
     auto& k = o.counts_per_nseg;
     for (auto [key, n] : {std::pair<const char*, int*>{"II", &k.II}, {"III", &k.III}, {"IV", &k.IV}, {"V", &k.V}}) {
-      get(*c, "mesh.counts_per_nseg", key, *n);
-      if (find_key(*c, key) && *n < 1)
-        throw Error(std::string("job key 'mesh.counts_per_nseg.") + key + "' = " + std::to_string(*n) +
-                    ": give at least 1 (or leave it out for the progression's count)");
+      get(*c, "mesh.counts_per_nseg", key, *n, 1, max_count, "or leave it out for the progression's count");
     }
   }
   if (const auto* d = find_key(m, "divisions")) {
@@ -123,25 +229,29 @@ void read_mesh(const toml::value& m, Seeding_options& o) {
       const auto* v = find_key(*d, key);
       if (!v) throw Error("job key '" + name + "' is missing: explicit divisions need n1 .. n23");
       Curve_division& cd = o.divisions[i];
+      const std::string why = "a curve needs at least 1 division";
       if (v->is_integer()) {
-        cd.n = static_cast<int>(v->as_integer());
+        cd.n = as_int(*v, name, 1, max_count, why);
       } else if (v->is_table()) {
         check_keys(*v, name, {"n", "ratio"});
-        get(*v, name, "n", cd.n);
-        get(*v, name, "ratio", cd.ratio);
-        if (!(cd.ratio > 0.0)) throw Error("job key '" + name + ".ratio' must be positive (last/first segment size)");
+        if (!find_key(*v, "n")) throw Error("job key '" + name + ".n' is missing");
+        get(*v, name, "n", cd.n, 1, max_count, why);
+        get(*v, name, "ratio", cd.ratio, {1e-6, 1e6, false, false, ""},
+            "the size of the last segment over the first; beyond 10^6 either way the smallest segment is "
+            "below 10^-6 of the curve");
         cd.distribution = cd.ratio == 1.0 ? Distribution::uniform : Distribution::geometric;
       } else {
         throw Error("job key '" + name + "' must be an integer or { n = .., ratio = .. }");
       }
-      if (cd.n < 1) throw Error("job key '" + name + "' = " + std::to_string(cd.n) + ": a curve needs at least 1 division");
     }
   }
 }
 
 Vec2 read_point(const toml::value& v, const std::string& name) {
   if (!v.is_array() || v.as_array().size() != 2) throw Error("job key '" + name + "' must be [x, y]");
-  return {as_number(v.as_array()[0], name + "[0]"), as_number(v.as_array()[1], name + "[1]")};
+  const Range r = symmetric(max_length, "mm");
+  return {checked(as_number(v.as_array()[0], name + "[0]"), name + "[0]", r),
+          checked(as_number(v.as_array()[1], name + "[1]"), name + "[1]", r)};
 }
 
 void read_refinement(const toml::value& r, Refinement_spec& o) {
@@ -153,9 +263,9 @@ void read_refinement(const toml::value& r, Refinement_spec& o) {
   if (const auto* rot = find_key(r, "rotation")) {
     if (find_key(r, "contact")) throw Error("job keys 'refinement.contact' and 'refinement.rotation' exclude each other");
     o.at_pitch_point = false;
-    o.rotation_deg = as_number(*rot, "refinement.rotation");
+    o.rotation_deg = checked(as_number(*rot, "refinement.rotation"), "refinement.rotation", symmetric(360.0, "deg"));
   }
-  get(r, "refinement", "max_level", o.max_level);
+  get(r, "refinement", "max_level", o.max_level, 0, 19);
   const auto* areas = find_key(r, "area");
   if (!areas) return;
   if (!areas->is_array()) throw Error("job key 'refinement.area' must be an array of tables ([[refinement.area]])");
@@ -175,12 +285,12 @@ void read_refinement(const toml::value& r, Refinement_spec& o) {
     else if (base == "point") s.base = Area_spec::Base::point;
     else if (base == "polygon") s.base = Area_spec::Base::polygon;
     else throw Error("job key '" + where + ".base' = '" + base + "': use Q, T, C, curve, point or polygon");
-    get(a, where, "offset", s.offset);
-    get(a, where, "radius", s.radius);
-    get(a, where, "level", s.level);
+    get(a, where, "offset", s.offset, symmetric(max_length, "mm"));
+    get(a, where, "radius", s.radius, positive(max_length, "mm"));
+    get(a, where, "level", s.level, 0, max_area_level, level_why);
     get(a, where, "curve", s.curve);
-    get(a, where, "t", s.t);
-    get(a, where, "tooth", s.tooth);
+    get(a, where, "t", s.t, {0.0, 1.0, false, false, ""}, "t runs from 0 to 1 along the curve");
+    get(a, where, "tooth", s.tooth, -max_teeth, max_teeth);
     if (const auto* c = find_key(a, "centre")) s.centre = read_point(*c, where + ".centre");
     if (const auto* p = find_key(a, "polygon")) {
       if (!p->is_array()) throw Error("job key '" + where + ".polygon' must be [[x, y], ...]");
@@ -199,10 +309,32 @@ void read_refinement(const toml::value& r, Refinement_spec& o) {
 } // namespace
 
 Job read_job(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw Error("job file '" + path + "' does not exist");
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw Error("job file '" + path + "' does not exist");
+  if (std::filesystem::is_directory(status)) throw Error("job file '" + path + "' is a directory; give the .toml file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot open job file '" + path + "': check its permissions");
+  // Read at most max_job_bytes (a device or FIFO could stream without end).
+  std::string text;
+  {
+    std::vector<char> buf(1 << 16);
+    while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
+      text.append(buf.data(), static_cast<std::size_t>(in.gcount()));
+      if (text.size() > max_job_bytes)
+        throw Error("job file '" + path + "' is larger than " + std::to_string(max_job_bytes >> 20) +
+                    " MiB; a job file holds a few tables of numbers");
+    }
+  }
+  // toml11's parser recurses once per nested array or inline table: deep nesting overflows the
+  // stack (a crash), so it is refused before parsing.
+  if (const auto deep = toml_nesting_beyond(text, max_toml_nesting); deep > 0)
+    throw Error("job file '" + path + "':" + std::to_string(deep) + ": arrays and inline tables nest deeper than " +
+                std::to_string(max_toml_nesting) + " levels; a job needs at most 3 (polygon = [[x, y], ...])");
   toml::value root;
   try {
-    root = toml::parse(path);
+    std::istringstream is(text);
+    root = toml::parse(is, path);
   } catch (const std::exception& e) {
     throw Error("job file '" + path + "' is not valid TOML: " + std::string(e.what()));
   }
@@ -217,41 +349,42 @@ Job read_job(const std::string& path) {
     if (const auto* g2 = find_key(root, "gear2")) job.gears.push_back(read_gear(*g2, "gear2", dir));
     if (const auto* s = find_key(root, "section")) {
       check_keys(*s, "section", {"teeth"});
-      get(*s, "section", "teeth", job.section_teeth);
+      get(*s, "section", "teeth", job.section_teeth, 1, max_teeth);
     }
     if (const auto* p = find_key(root, "pair")) {
       check_keys(*p, "pair", {"centre_distance", "torque"});
-      get(*p, "pair", "centre_distance", job.centre_distance);
-      get(*p, "pair", "torque", job.torque);
+      get(*p, "pair", "centre_distance", job.centre_distance, positive(max_length, "mm"));
+      get(*p, "pair", "torque", job.torque, symmetric(1e9, "N m"));
     }
     if (const auto* m = find_key(root, "material")) {
       check_keys(*m, "material", {"youngs_modulus", "poisson_ratio"});
-      get(*m, "material", "youngs_modulus", job.youngs_modulus);
-      get(*m, "material", "poisson_ratio", job.poisson_ratio);
+      get(*m, "material", "youngs_modulus", job.youngs_modulus, positive(1e7, "MPa"));
+      get(*m, "material", "poisson_ratio", job.poisson_ratio, {-1.0, 0.5, true, true, ""},
+          "plane strain needs -1 < nu < 0.5");
     }
     if (const auto* m = find_key(root, "mesh")) read_mesh(*m, job.seeding);
     if (const auto* r = find_key(root, "refinement")) read_refinement(*r, job.refinement);
     if (const auto* md = find_key(root, "model")) {
       check_keys(*md, "model", {"penalty", "overlap", "friction", "contact_radius", "contact_level"});
-      get(*md, "model", "penalty", job.model.penalty);
-      get(*md, "model", "overlap", job.model.overlap);
-      get(*md, "model", "friction", job.model.friction);
-      get(*md, "model", "contact_radius", job.model.contact_radius);
-      get(*md, "model", "contact_level", job.model.contact_level);
-      if (!(job.model.penalty > 0)) throw Error("job key 'model.penalty' must be positive (MPa/mm)");
-      if (!(job.model.friction >= 0)) throw Error("job key 'model.friction' must be zero or positive");
+      get(*md, "model", "penalty", job.model.penalty, positive(1e15, "MPa/mm"));
+      get(*md, "model", "overlap", job.model.overlap, at_least_zero(1.0, "mm"),
+          "the initial interference of the flanks, a fraction of the contact width");
+      get(*md, "model", "friction", job.model.friction, at_least_zero(10.0, ""));
+      get(*md, "model", "contact_radius", job.model.contact_radius, at_least_zero(max_length, "mm"));
+      get(*md, "model", "contact_level", job.model.contact_level, 0, max_area_level, level_why);
     }
     if (const auto* sm = find_key(root, "smoothing")) {
       check_keys(*sm, "smoothing", {"sweeps", "tolerance", "boundary"});
       job.smoothing_enabled = true;
-      get(*sm, "smoothing", "sweeps", job.smoothing.sweeps);
-      get(*sm, "smoothing", "tolerance", job.smoothing.tolerance);
+      get(*sm, "smoothing", "sweeps", job.smoothing.sweeps, 0, max_sweeps,
+          "each sweep moves every free node once; the paper uses 10");
+      get(*sm, "smoothing", "tolerance", job.smoothing.tolerance, at_least_zero(1.0, ""),
+          "a fraction of the element size");
       std::string b = "fixed";
       get(*sm, "smoothing", "boundary", b);
       if (b == "fixed") job.smoothing.boundary = Boundary_motion::fixed;
       else if (b == "slide") job.smoothing.boundary = Boundary_motion::slide;
       else throw Error("job key 'smoothing.boundary' = '" + b + "': use \"fixed\" or \"slide\"");
-      if (job.smoothing.sweeps < 0) throw Error("job key 'smoothing.sweeps' must be zero or more");
     }
   } catch (const Error& e) {
     throw Error(path + ": " + e.what());

@@ -72,3 +72,107 @@ TEST_CASE("job: a profile from points, relative to the job file", "[job]") {
   CHECK_THROWS_WITH(read_job(write_job("profile2", "[gear1]\nprofile_csv = 'a.csv'\nmodule = 2\nteeth = 3\n")),
                     Catch::Contains("gear1.module"));
 }
+
+namespace {
+// The error read_job gives for `text` (empty when it reads).
+std::string job_error(const std::string& name, const std::string& text) {
+  try {
+    read_job(write_job(name, text));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return {};
+}
+} // namespace
+
+TEST_CASE("job: every number is finite and in range, errors name the key", "[job]") {
+  const std::string g = "[gear1]\nmodule = 2\nteeth = 30\n";
+  struct Case { std::string where, key, value, expect; };
+  const std::vector<Case> cases = {
+      {"gear1", "module", "inf", "gear1.module' = inf"},
+      {"gear1", "module", "1e300", "gear1.module' = 1e+300"},
+      {"gear1", "facewidth", "nan", "gear1.facewidth' = nan"},
+      {"gear1", "facewidth", "-20", "gear1.facewidth' = -20"},
+      {"gear1", "pressure_angle", "[20, inf]", "gear1.pressure_angle[1]' = inf"},
+      {"gear1", "fillet_radius_coef", "-inf", "gear1.fillet_radius_coef' = -inf"},
+      {"gear1", "profile_shift", "nan", "gear1.profile_shift' = nan"},
+      {"gear1", "rim_inner_radius", "-4", "gear1.rim_inner_radius' = -4"},
+      {"pair", "torque", "inf", "pair.torque' = inf"},
+      {"pair", "centre_distance", "nan", "pair.centre_distance' = nan"},
+      {"material", "youngs_modulus", "inf", "material.youngs_modulus' = inf"},
+      {"material", "youngs_modulus", "0", "material.youngs_modulus' = 0"},
+      {"material", "poisson_ratio", "0.5", "material.poisson_ratio' = 0.5"},
+      {"model", "penalty", "inf", "model.penalty' = inf"},
+      {"model", "penalty", "0", "model.penalty' = 0"},
+      {"model", "overlap", "inf", "model.overlap' = inf"},
+      {"model", "friction", "inf", "model.friction' = inf"},
+      {"model", "friction", "-0.1", "model.friction' = -0.1"},
+      {"model", "contact_radius", "nan", "model.contact_radius' = nan"},
+      {"model", "contact_level", "11", "model.contact_level' = 11"},
+      {"smoothing", "sweeps", "100000", "smoothing.sweeps' = 100000"},
+      {"smoothing", "sweeps", "2147483647", "smoothing.sweeps' = 2147483647"},
+      {"smoothing", "tolerance", "nan", "smoothing.tolerance' = nan"},
+      {"refinement", "rotation", "inf", "refinement.rotation' = inf"},
+      {"refinement", "max_level", "20", "refinement.max_level' = 20"},
+      {"mesh", "nseg", "0", "mesh.nseg' = 0"},
+      {"mesh", "nseg", "4294967298", "mesh.nseg' = 4294967298"},
+      {"section", "teeth", "-1", "section.teeth' = -1"},
+  };
+  for (const auto& c : cases) {
+    const std::string text = c.where == "gear1" ? std::string("[gear1]\n") + (c.key == "module" ? "" : "module = 2\n") +
+                                                      "teeth = 30\n" + c.key + " = " + c.value + "\n"
+                                                : g + "[" + c.where + "]\n" + c.key + " = " + c.value + "\n";
+    INFO(text);
+    CHECK_THAT(job_error("range", text), Catch::Contains("job key '" + c.expect));
+  }
+  // 64-bit integers that do not fit are refused, not truncated (2^32 + 30 was read as 30).
+  CHECK_THAT(job_error("big", "[gear1]\nmodule = 2\nteeth = 4294967326\n"),
+             Catch::Contains("gear1.teeth' = 4294967326") && Catch::Contains("from 1 to 100000"));
+  CHECK_THAT(job_error("sweeps", g + "[smoothing]\nsweeps = 10001\n"), Catch::Contains("from 0 to 10000"));
+  CHECK(job_error("sweeps_ok", g + "[smoothing]\nsweeps = 10000\n").empty());
+  const std::string area = g + "[[refinement.area]]\nbase = 'point'\nradius = 0.5\nlevel = 3\n";
+  CHECK(job_error("area_ok", area + "centre = [0, 30]\n").empty());
+  // A NaN centre crashed GMP (SIGFPE in the exact distance test) in the refinement.
+  CHECK_THAT(job_error("nan_centre", area + "centre = [nan, 30]\n"), Catch::Contains("refinement.area[0].centre[0]' = nan"));
+  CHECK_THAT(job_error("inf_poly", g + "[[refinement.area]]\nbase = 'polygon'\nlevel = 2\npolygon = [[0, 0], [1, 0], [0, inf]]\n"),
+             Catch::Contains("refinement.area[0].polygon[2][1]' = inf"));
+  CHECK_THAT(job_error("level", g + "[[refinement.area]]\nradius = 0.5\nlevel = 16\n"),
+             Catch::Contains("refinement.area[0].level' = 16") && Catch::Contains("raise mesh.nseg"));
+  CHECK_THAT(job_error("radius", g + "[[refinement.area]]\nradius = inf\nlevel = 2\n"), Catch::Contains("refinement.area[0].radius' = inf"));
+  CHECK_THAT(job_error("offset", g + "[[refinement.area]]\nradius = 1\nlevel = 2\noffset = nan\n"),
+             Catch::Contains("refinement.area[0].offset' = nan"));
+  CHECK_THAT(job_error("t", g + "[[refinement.area]]\nbase = 'curve'\ncurve = 'left_fillet'\nt = 2\nradius = 1\nlevel = 2\n"),
+             Catch::Contains("refinement.area[0].t' = 2"));
+  CHECK_THAT(job_error("tooth", g + "[[refinement.area]]\nbase = 'curve'\ncurve = 'left_fillet'\ntooth = 4294967296\nradius = 1\nlevel = 2\n"),
+             Catch::Contains("refinement.area[0].tooth' = 4294967296"));
+  CHECK_THAT(job_error("cpn", g + "[mesh]\ncounts_per_nseg = { II = 4294967298 }\n"), Catch::Contains("mesh.counts_per_nseg.II' = 4294967298"));
+  std::string div = g + "[mesh]\ndivisions = { ";
+  for (int i = 1; i <= 23; ++i) div += "n" + std::to_string(i) + (i == 3 ? " = { n = 4, ratio = inf }" : " = 4") + (i < 23 ? ", " : " }\n");
+  CHECK_THAT(job_error("ratio", div), Catch::Contains("mesh.divisions.n3.ratio' = inf"));
+  std::string div2 = g + "[mesh]\ndivisions = { ";
+  for (int i = 1; i <= 23; ++i) div2 += "n" + std::to_string(i) + (i == 5 ? " = 4294967300" : " = 4") + (i < 23 ? ", " : " }\n");
+  CHECK_THAT(job_error("div_big", div2), Catch::Contains("mesh.divisions.n5' = 4294967300"));
+  CHECK_THAT(job_error("profile_inf", "[gear1]\nprofile_csv = 'a.csv'\nteeth = 30\nfacewidth = inf\n"), Catch::Contains("gear1.facewidth' = inf"));
+}
+
+TEST_CASE("job: deep nesting, directories and huge files are refused before parsing", "[job]") {
+  // toml11's recursive parser overflowed the stack (SIGSEGV) on deeply nested arrays.
+  const std::string deep = "[gear1]\nmodule = 2\nteeth = 30\nx = " + std::string(100000, '[') + std::string(100000, ']') + "\n";
+  CHECK_THAT(job_error("deep", deep), Catch::Contains("job.toml':4:") && Catch::Contains("nest deeper than 64"));
+  CHECK_THAT(job_error("deep_tables", "[gear1]\nx = " + std::string(65, '{') + "\n"), Catch::Contains(":2:"));
+  // Brackets in strings and comments do not count.
+  const std::string many(200, '[');
+  CHECK_THAT(job_error("strings", "# " + many + "\n[gear1]\nmodule = 2\nteeth = 30\n[[refinement.area]]\nname = \"" + many +
+                                      "\"\nradius = 1\nlevel = 2 # " + many + "\n[[refinement.area]]\nname = '''\n" + many +
+                                      "\n'''\nradius = 1\nlevel = 2\n[[refinement.area]]\nname = \"\"\"\\\"\"\"" + many +
+                                      "\"\"\"\nradius = 1\nlevel = 2\n"),
+             !Catch::Contains("nest"));
+  CHECK(job_error("strings_ok", "# " + many + "\n[gear1]\nmodule = 2\nteeth = 30\n[[refinement.area]]\nname = \"" + many +
+                                    "\"\nradius = 1\nlevel = 2 # " + many + "\n").empty());
+  CHECK(job_error("nest_ok", "[gear1]\nmodule = 2\nteeth = 30\n[[refinement.area]]\nbase = 'polygon'\nlevel = 2\n"
+                             "polygon = [[0, 0], [1, 0], [0, 1]]\n").empty());
+  const std::string dir = gq_test::temp_dir("job_dir");
+  CHECK_THROWS_WITH(read_job(dir), Catch::Contains("is a directory"));
+  const std::string big = write_job("huge", "[gear1]\nmodule = 2\nteeth = 30\n# " + std::string(17 << 20, 'x') + "\n");
+  CHECK_THROWS_WITH(read_job(big), Catch::Contains("larger than 16 MiB"));
+}
