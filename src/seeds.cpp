@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace gearquad {
@@ -103,12 +104,64 @@ struct Scheme {
   }
 };
 
+constexpr int max_curve_divisions = 100000000;
+
 int round_count(double n) { return std::max(1, static_cast<int>(std::lround(n))); }
+
+std::string show(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+// Elements of one tooth from the counts of its curve groups: patches A n18 x n15 (II x IV),
+// B n19 x n6 (III x IV), C n20 x n16 (II x nseg), D n21 x n7 (III x nseg), E n22 x n20
+// (nseg x II), F n23 x n10 (nseg x III), G n13 x n17 and H n14 x n12 (nseg x V). In double:
+// the counts may be far beyond int before they are refused.
+double elements_of(double nseg, double II, double III, double IV, double V) {
+  return II * IV + III * IV + nseg * (2 * II + 2 * III + 2 * V);
+}
+
+// Refuses one tooth of more than max_elements, before the seeds are allocated. `at_least`: some
+// counts are not known yet (taken as 1), so the estimate is a lower bound.
+void check_tooth_size(double elements, const Seeding_options& o, bool at_least, const std::string& counts) {
+  if (!(elements <= o.max_elements))
+    throw Error("mesh: " + counts + " give " + (at_least ? "at least " : "") + show(elements) +
+                " base elements per tooth, more than the limit of " + show(o.max_elements) +
+                " (about 1.6 kB each through the pipeline); lower mesh.nseg or the counts");
+}
+
+// A count rounded from a progression (as round_count), refused before it is converted to int
+// when it is not a number or beyond the element limit.
+double progression_count(double n, const char* what) {
+  if (std::isnan(n)) throw Error(std::string("mesh: the automatic count of ") + what + " is not a number (degenerate curves)");
+  return std::max(1.0, std::round(n));
+}
 
 } // namespace
 
+double base_elements_per_tooth(const Seeds& s) {
+  double e = 0;
+  for (const Patch& p : patches()) e += static_cast<double>(s.n(p.sides[0].curve)) * s.n(p.sides[1].curve);
+  return e;
+}
+
+void check_base_mesh_size(const Seeds& s, int teeth, const Seeding_options& o) {
+  const double per = base_elements_per_tooth(s);
+  const double total = per * teeth;
+  if (!(total <= o.max_elements))
+    throw Error("mesh: " + show(per) + " base elements per tooth x " + std::to_string(teeth) + " teeth = " + show(total) +
+                " elements, more than the limit of " + show(o.max_elements) +
+                " (about 1.6 kB each through the pipeline); lower mesh.nseg or the section's teeth");
+}
+
 std::vector<double> geometric_parameters(int n, double ratio) {
   if (n < 1) throw Error("a curve needs at least one division");
+  if (n > max_curve_divisions)
+    throw Error(std::to_string(n) + " divisions on one curve: more than the limit of " +
+                std::to_string(max_curve_divisions) + " (the seeds alone would take " + show(8.0 * (n + 1.0)) + " bytes)");
+  if (!(std::isfinite(ratio) && ratio > 0))
+    throw Error("geometric division ratio = " + show(ratio) + ": the last over the first segment size must be a positive number");
   if (n == 1 || ratio == 1.0) return uniform(n);
   return gp_ratio(n, std::pow(ratio, 1.0 / (n - 1)));
 }
@@ -137,6 +190,7 @@ std::string check_requirements(const std::array<int, 24>& n, bool shared) {
 }
 
 Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared) {
+  if (!(o.max_elements > 0)) throw Error("mesh: max_elements = " + show(o.max_elements) + ": must be positive");
   Scheme S(d);
   Seeds& s = S.s;
   if (o.explicit_divisions) {
@@ -144,6 +198,15 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
     for (int c = 1; c <= 23; ++c) n[c] = o.divisions[c].n;
     const std::string bad = check_requirements(n, shared);
     if (!bad.empty()) throw Error("mesh divisions: " + bad);
+    for (int c = 1; c <= 23; ++c) {
+      const auto& cd = o.divisions[c];
+      if (cd.distribution == Distribution::geometric && !(std::isfinite(cd.ratio) && cd.ratio > 0))
+        throw Error("mesh divisions: n" + std::to_string(c) + " ratio = " + show(cd.ratio) +
+                    ": the last over the first segment size must be a positive number");
+    }
+    double e = 0;
+    for (const Patch& p : patches()) e += static_cast<double>(n[p.sides[0].curve]) * n[p.sides[1].curve];
+    check_tooth_size(e, o, false, "the divisions");
     for (int c = 1; c <= 23; ++c) {
       const auto& cd = o.divisions[c];
       s.t[c] = cd.distribution == Distribution::uniform ? uniform(cd.n) : geometric_parameters(cd.n, cd.ratio);
@@ -154,16 +217,31 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
     return s;
   }
   if (o.nseg < 1) throw Error("nseg = " + std::to_string(o.nseg) + ": use at least 1");
+  const auto& given = o.counts_per_nseg;
+  for (auto [name, k] : {std::pair<const char*, int>{"II", given.II}, {"III", given.III}, {"IV", given.IV}, {"V", given.V}})
+    if (k < 0)
+      throw Error(std::string("mesh: counts_per_nseg ") + name + " = " + std::to_string(k) +
+                  ": give at least 1, or 0 for the progression's count");
   const int nseg = o.nseg;
+  // The sizes are checked in double before anything is allocated: a count given per nseg may
+  // overflow int, and a progression's count may be huge on degenerate curves.
+  const double D = nseg;
+  auto given_or_1 = [&](int k) { return k > 0 ? k * D : 1.0; };
+  check_tooth_size(elements_of(D, given_or_1(given.II), given_or_1(given.III), given_or_1(given.IV), given_or_1(given.V)),
+                   o, !(given.II > 0 && given.III > 0 && given.IV > 0 && given.V > 0), "nseg = " + std::to_string(nseg) +
+                   " and counts_per_nseg");
   // I-U: R1, R2, R3 curves uniformly in nseg segments.
   for (int c : {8, 23, 14, 1, 22, 13, 2, 16, 7}) s.t[c] = uniform(nseg);
   // IIa / IIIa: counts from the progressions along c18 and c19.
   const double a18 = S.elem(2, 3), b18 = S.elem(16, 10);
   const double a19 = S.elem(16, 10), b19 = S.elem(7, 4);
   const double n2c = gp_count(S.L[18], a18, b18), n3c = gp_count(S.L[19], a19, b19);
-  const auto& given = o.counts_per_nseg;
-  int nII = given.II > 0 ? given.II * nseg : round_count(n2c);
-  int nIII = given.III > 0 ? given.III * nseg : round_count(n3c);
+  const double dII = given.II > 0 ? given.II * D : progression_count(n2c, "IIa (c18)");
+  const double dIII = given.III > 0 ? given.III * D : progression_count(n3c, "IIIa (c19)");
+  const std::string so_far = "nseg = " + std::to_string(nseg) + " and the counts of operations II and III";
+  check_tooth_size(elements_of(D, dII, dIII, given_or_1(given.IV), given_or_1(given.V)), o, true, so_far);
+  int nII = static_cast<int>(dII);
+  int nIII = static_cast<int>(dIII);
   if (shared && nII != nIII) {
     if (given.II > 0 && given.III > 0)
       throw Error("mesh: counts_per_nseg II = " + std::to_string(given.II) + " and III = " + std::to_string(given.III) +
@@ -189,7 +267,11 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   // IV-GP: profiles and the axis segment c15 with the averaged count.
   const double a3 = S.elem(4, 1), b3 = S.elem(2, 3);
   const double a6 = S.elem(5, 2), b6 = S.elem(7, 4);
-  const int nIV = given.IV > 0 ? given.IV * nseg : round_count(0.5 * (gp_count(S.L[3], a3, b3) + gp_count(S.L[6], a6, b6)));
+  const double dIV = given.IV > 0 ? given.IV * D
+                                  : progression_count(0.5 * (gp_count(S.L[3], a3, b3) + gp_count(S.L[6], a6, b6)), "IV (c3, c6)");
+  check_tooth_size(elements_of(D, nII, nIII, dIV, given_or_1(given.V)), o, !(given.V > 0),
+                   "nseg = " + std::to_string(nseg) + " and the counts of operations II, III and IV");
+  const int nIV = static_cast<int>(dIV);
   s.t[3] = gp_between(nIV, a3, b3);
   s.t[6] = gp_between(nIV, a6, b6);
   s.t[15] = gp_between(nIV, 0.5 * (S.elem(4, 9) + S.elem(5, 9)), S.elem(16, 10));
@@ -197,7 +279,10 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   const double n11 = S.L[11] / (0.5 * (S.elem(9, 14) + S.elem(13, 7)));
   const double n12 = S.L[12] / (0.5 * (S.elem(10, 15) + S.elem(14, 8)));
   const double n17 = S.L[17] / (0.5 * (S.elem(16, 13) + 0.5 * (S.elem(13, 16) + S.elem(14, 16))));
-  const int nV = given.V > 0 ? given.V * nseg : round_count((n11 + n12 + n17) / 3.0);
+  const double dV = given.V > 0 ? given.V * D : progression_count((n11 + n12 + n17) / 3.0, "V (c11, c17, c12)");
+  check_tooth_size(elements_of(D, nII, nIII, nIV, dV), o, false,
+                   "nseg = " + std::to_string(nseg) + " and the counts of operations II-V");
+  const int nV = static_cast<int>(dV);
   for (int c : {11, 17, 12}) s.t[c] = uniform(nV);
 
   std::array<int, 24> n{};

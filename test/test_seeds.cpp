@@ -3,6 +3,9 @@
 #include "gearquad/error.h"
 #include "gearquad/seeds.h"
 
+#include <cmath>
+#include <limits>
+
 using namespace gearquad;
 using Catch::Matchers::WithinAbs;
 
@@ -117,4 +120,47 @@ TEST_CASE("seeds: progression helpers", "[seeds]") {
   CHECK_THAT((t[5] - t[4]) / (t[1] - t[0]), WithinAbs(16.0, 1e-12));
   CHECK_THAT((t[2] - t[1]) / (t[1] - t[0]), WithinAbs(2.0, 1e-12));
   CHECK(geometric_parameters(3, 1.0) == std::vector<double>{0.0, 1.0 / 3, 2.0 / 3, 1.0});
+}
+
+TEST_CASE("seeds: sizes that cannot fit in memory are refused before allocating, with the estimate", "[seeds]") {
+  const Decomposition d = decompose_tooth(make_rack_tooth(gq_test::paper_gear()));
+  Seeding_options o;
+  // nseg 2^31 - 1: `n + 1` overflowed int (UBSan) before; now the estimate refuses it.
+  o.nseg = std::numeric_limits<int>::max();
+  CHECK_THROWS_WITH(seed_curves(d, o, true), Catch::Contains("nseg = 2147483647") && Catch::Contains("at least 1.29e+10") &&
+                                                 Catch::Contains("base elements per tooth") && Catch::Contains("1e+07"));
+  // given.II * nseg overflowed int with huge counts.
+  o.nseg = 1000;
+  o.counts_per_nseg = {std::numeric_limits<int>::max(), 2, 6, 1};
+  CHECK_THROWS_WITH(seed_curves(d, o, false), Catch::Contains("counts_per_nseg") && Catch::Contains("base elements per tooth"));
+  o.counts_per_nseg = {-1, 0, 0, 0};
+  o.nseg = 2;
+  CHECK_THROWS_WITH(seed_curves(d, o, false), Catch::Contains("counts_per_nseg II = -1"));
+  // The paper's counts: 34 nseg^2 per tooth, exact when all counts are given.
+  o.counts_per_nseg = {2, 2, 6, 1};
+  o.nseg = 600; // 1.224e7
+  CHECK_THROWS_WITH(seed_curves(d, o, true), Catch::Contains("give 1.22e+07 base elements per tooth"));
+  o.nseg = 2;
+  o.max_elements = 135;
+  CHECK_THROWS_WITH(seed_curves(d, o, true), Catch::Contains("136 base elements per tooth") && Catch::Contains("limit of 135"));
+  o.max_elements = 136;
+  const Seeds s = seed_curves(d, o, true);
+  CHECK(base_elements_per_tooth(s) == 136);
+  CHECK_NOTHROW(check_base_mesh_size(s, 1, o));
+  CHECK_THROWS_WITH(check_base_mesh_size(s, 2, o), Catch::Contains("136 base elements per tooth x 2 teeth = 272"));
+  o.max_elements = 1e7;
+  CHECK_THROWS_WITH(check_base_mesh_size(s, 100000, o), Catch::Contains("x 100000 teeth = 1.36e+07"));
+  o.max_elements = std::nan("");
+  CHECK_THROWS_WITH(seed_curves(d, o, true), Catch::Contains("max_elements"));
+  // Explicit divisions: the counts' products, before the seeds are allocated.
+  Seeding_options e;
+  e.explicit_divisions = true;
+  for (int c = 1; c <= 23; ++c) e.divisions[c] = {100000, Distribution::uniform, 1.0};
+  CHECK_THROWS_WITH(seed_curves(d, e, true), Catch::Contains("the divisions give 8e+10 base elements per tooth"));
+  for (int c = 1; c <= 23; ++c) e.divisions[c] = {4, Distribution::uniform, 1.0};
+  e.divisions[3].distribution = Distribution::geometric;
+  e.divisions[3].ratio = std::nan("");
+  CHECK_THROWS_WITH(seed_curves(d, e, false), Catch::Contains("n3 ratio = nan"));
+  CHECK_THROWS_WITH(geometric_parameters(std::numeric_limits<int>::max(), 2.0), Catch::Contains("limit of 100000000"));
+  CHECK_THROWS_WITH(geometric_parameters(4, std::numeric_limits<double>::infinity()), Catch::Contains("ratio = inf"));
 }

@@ -31,6 +31,10 @@ struct Seeding_options {
   /// automatic scheme computes them from nseg.
   bool explicit_divisions = false;
   std::array<Curve_division, 24> divisions{};
+  /// Base meshes with more elements than this (all teeth) are refused before anything is
+  /// allocated, with the estimate in the message. The pipeline holds about 1.6 kB per element
+  /// (mesh, property maps, refinement, quality, comparison): 10^7 elements is about 16 GB.
+  double max_elements = 1e7;
 };
 
 /// The seeds of every curve: t in [0, 1] along the curve's own direction, t[0] = 0, t[n] = 1.
@@ -47,6 +51,15 @@ std::string check_requirements(const std::array<int, 24>& n, bool shared_rim_sid
 /// Seeds from the options (automatic scheme or explicit divisions). `shared_rim_sides`
 /// imposes R8 so that the seeds of neighbouring teeth match. Throws Error on violated requirements.
 Seeds seed_curves(const Decomposition& d, const Seeding_options& options, bool shared_rim_sides);
+
+/// Elements of one tooth's base mesh with these seeds: the sum over patches A-H of the counts
+/// of their bottom and right sides (Table 1).
+double base_elements_per_tooth(const Seeds& seeds);
+
+/// Throws Error when `teeth` teeth of these seeds exceed `options.max_elements`, with the
+/// estimate (elements per tooth x teeth) in the message. seed_curves checks one tooth; this
+/// checks the section before its mesh is built.
+void check_base_mesh_size(const Seeds& seeds, int teeth, const Seeding_options& options);
 
 /// Parameters of n segments in geometric progression with last/first size ratio `ratio`.
 std::vector<double> geometric_parameters(int n, double ratio);
