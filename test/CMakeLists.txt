@@ -43,3 +43,16 @@ add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+
+# A small fixed-seed sample of the mutation fuzzer (scripts/fuzz_inputs.py; the long runs are
+# the script's): no crash, sanitizer report, hang or std::bad_alloc on 150 mutated inputs.
+if(GEARQUAD_BUILD_TOOLS AND Python3_Interpreter_FOUND)
+  set(_fuzz_args --cases 150 --seed 1 --timeout 30 --fail-on crash,sanitizer,hang,bad_alloc)
+  if(GEARQUAD_SANITIZE)
+    list(APPEND _fuzz_args --sanitizer --timeout 120)
+  endif()
+  add_test(NAME fuzz_sample
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/fuzz_inputs.py --gearquad $<TARGET_FILE:gearquad_cli>
+                   --data ${PROJECT_SOURCE_DIR}/data --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz_sample ${_fuzz_args})
+  set_tests_properties(fuzz_sample PROPERTIES TIMEOUT 600)
+endif()
