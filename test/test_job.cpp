@@ -3,7 +3,10 @@
 #include "gearquad/error.h"
 #include "gearquad/job.h"
 
+#include <cmath>
 #include <fstream>
+#include <functional>
+#include <limits>
 
 using namespace gearquad;
 using Catch::Matchers::WithinAbs;
@@ -175,4 +178,48 @@ TEST_CASE("job: deep nesting, directories and huge files are refused before pars
   CHECK_THROWS_WITH(read_job(dir), Catch::Contains("is a directory"));
   const std::string big = write_job("huge", "[gear1]\nmodule = 2\nteeth = 30\n# " + std::string(17 << 20, 'x') + "\n");
   CHECK_THROWS_WITH(read_job(big), Catch::Contains("larger than 16 MiB"));
+}
+
+TEST_CASE("job: a Job built in code gets the reader's checks in make_tooth", "[job]") {
+  Job j;
+  j.gears.resize(1);
+  CHECK_NOTHROW(make_tooth(j, 1));
+  CHECK_NOTHROW(check_job(read_job(GEARQUAD_DATA_DIR "/paper_pair.toml")));
+  auto fails = [](const std::function<void(Job&)>& change, const std::string& key) {
+    Job b;
+    b.gears.resize(1);
+    change(b);
+    INFO(key);
+    CHECK_THROWS_WITH(make_tooth(b, 1), Catch::Contains("job key '" + key + "'"));
+  };
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  fails([&](Job& b) { b.gears[0].rack.module = inf; }, "gear1.module");
+  fails([&](Job& b) { b.gears[0].facewidth = nan; }, "gear1.facewidth");
+  fails([&](Job& b) { b.gears[0].rack.flank[1].pressure_angle_deg = nan; }, "gear1.pressure_angle[1]");
+  fails([&](Job& b) { b.gears[0].from_points = true; b.gears[0].profile.teeth = 30; b.gears[0].profile.rim_inner_radius = -inf; }, "gear1.rim_inner_radius");
+  fails([&](Job& b) { b.torque = inf; }, "pair.torque");
+  fails([&](Job& b) { b.youngs_modulus = inf; }, "material.youngs_modulus");
+  fails([&](Job& b) { b.model.overlap = inf; }, "model.overlap");
+  fails([&](Job& b) { b.model.friction = inf; }, "model.friction");
+  fails([&](Job& b) { b.model.penalty = 0; }, "model.penalty");
+  fails([&](Job& b) { b.smoothing.sweeps = 2147483647; }, "smoothing.sweeps");
+  fails([&](Job& b) { b.seeding.nseg = 0; }, "mesh.nseg");
+  fails([&](Job& b) { b.seeding.counts_per_nseg.IV = -3; }, "mesh.counts_per_nseg.IV");
+  fails([&](Job& b) { b.refinement.max_level = 25; }, "refinement.max_level");
+  fails([&](Job& b) {
+    Area_spec a;
+    a.base = Area_spec::Base::point;
+    a.centre = {nan, 30};
+    a.radius = 0.5;
+    b.refinement.areas.push_back(a);
+  }, "refinement.area[0].centre[0]");
+  fails([&](Job& b) {
+    Area_spec a;
+    a.radius = 0.5;
+    a.level = 16;
+    b.refinement.areas.push_back(a);
+  }, "refinement.area[0].level");
+  Job p = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  p.model.friction = inf;
+  CHECK_THROWS_WITH(make_tooth(p, 2), Catch::Contains("paper_pair.toml: job key 'model.friction' = inf"));
 }

@@ -56,7 +56,13 @@ struct Job {
 /// Reads a job file. Unknown keys and wrong types are errors naming the key.
 Job read_job(const std::string& path);
 
-/// Builds the tooth of gear `gear` (1 or 2) of the job.
+/// Checks every number of a job (read or built in code) for finiteness and range; throws Error
+/// naming the job key, e.g. "job key 'model.overlap' = inf: must be a finite number". The
+/// bounds are those read_job applies (lengths within 10^6 mm, refinement levels <= 10,
+/// smoothing.sweeps <= 10000, ...).
+void check_job(const Job& job);
+
+/// Builds the tooth of gear `gear` (1 or 2) of the job; checks the job first (check_job).
 Tooth make_tooth(const Job& job, int gear);
 
 } // namespace gearquad
