@@ -488,8 +488,14 @@ Tooth make_tooth(const Job& job, int gear) {
     throw Error(job.path.empty() ? std::string(e.what()) : job.path + ": " + e.what());
   }
   const Gear_spec& g = job.gears[gear - 1];
-  if (g.from_points) return make_profile_tooth(read_profile_csv(g.profile_csv), g.profile);
-  return make_rack_tooth(g.rack);
+  // The message names the gear: a pair's stages build both teeth, so an error about gear 1 can
+  // come up while gear 2 is meshed.
+  try {
+    if (g.from_points) return make_profile_tooth(read_profile_csv(g.profile_csv), g.profile);
+    return make_rack_tooth(g.rack);
+  } catch (const Error& e) {
+    throw Error("gear " + std::to_string(gear) + ": " + e.what());
+  }
 }
 
 } // namespace gearquad

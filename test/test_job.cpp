@@ -223,3 +223,14 @@ TEST_CASE("job: a Job built in code gets the reader's checks in make_tooth", "[j
   p.model.friction = inf;
   CHECK_THROWS_WITH(make_tooth(p, 2), Catch::Contains("paper_pair.toml: job key 'model.friction' = inf"));
 }
+
+TEST_CASE("job: errors building a tooth name its gear", "[job]") {
+  // Meshing gear 2 of a pair builds gear 1's tooth too (the contact analysis): its error said
+  // nothing about which gear it was.
+  const Job j = read_job(write_job("gears", "[gear1]\nmodule = 2\nteeth = 30\naddendum_coef = 1.8\nprofile_shift = 1.0\n"
+                                            "[gear2]\nmodule = 2\nteeth = 30\n"));
+  CHECK_THROWS_WITH(make_tooth(j, 1), Catch::StartsWith("gear 1: ") && Catch::Contains("pointed"));
+  CHECK_NOTHROW(make_tooth(j, 2));
+  const Job p = read_job(write_job("gears_csv", "[gear1]\nmodule = 2\nteeth = 30\n[gear2]\nprofile_csv = 'none.csv'\nteeth = 30\n"));
+  CHECK_THROWS_WITH(make_tooth(p, 2), Catch::StartsWith("gear 2: cannot open profile file"));
+}
