@@ -5,7 +5,9 @@
 
 #include <CGAL/Polygon_2_algorithms.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -63,36 +65,60 @@ std::string where_point(const Profile_points& pp, int s, int k) {
   return source_name(pp) + ": " + slot_name(s) + " point " + std::to_string(k) + " (counting from 0)";
 }
 
-// The first pair of crossing edges of the closed loop (edge i from loop[i] to loop[i + 1]), or
-// {-1, -1} when the loop is simple. detail::first_self_crossing tests the adjacent pair
-// (0, n - 1) at the wrong shared vertex and reports it as folding back whenever edge 0 crosses
-// nothing else, so the pair is searched here; adjacent edges count only when they fold back
-// onto each other (collinear, the other ends on the same side of the shared vertex).
+// The first pair (i, j), i < j, of crossing edges of the closed loop (edge i runs from loop[i]
+// to loop[i + 1]; (i, i) for a zero-length edge), in the order of a scan over i then j, or
+// {-1, -1} when the loop is simple. Adjacent edges count only when they fold back onto each
+// other (collinear, the other ends on the same side of the shared vertex).
+// Not detail::first_self_crossing: it tests the adjacent pair (0, n - 1) at the wrong shared
+// vertex (it reports a fold whenever edge 0 crosses nothing else) and scans all pairs, which
+// takes hours on a profile of 10^5 points; here the candidates come from a sweep over x.
 std::pair<int, int> crossing_edges(const std::vector<Vec2>& loop) {
-  if (detail::first_self_crossing(loop).first < 0) return {-1, -1};
   using detail::Point_2;
   using detail::Segment_2;
   const std::size_t n = loop.size();
   std::vector<Point_2> p;
+  p.reserve(n);
   for (const auto& v : loop) p.push_back(detail::to_cgal(v));
+  if (CGAL::is_simple_2(p.begin(), p.end(), detail::K())) return {-1, -1};
   auto folds = [&](const Point_2& a, const Point_2& c, const Point_2& b) { // edges a-c and c-b
     return CGAL::collinear(a, c, b) && CGAL::angle(a, c, b) == CGAL::ACUTE;
   };
+  auto cross = [&](std::size_t i, std::size_t j) { // i < j
+    if (j == i + 1) return folds(p[i], p[j], p[(j + 1) % n]);
+    if (i == 0 && j == n - 1) return folds(p[1], p[0], p[n - 1]);
+    return CGAL::do_intersect(Segment_2(p[i], p[(i + 1) % n]), Segment_2(p[j], p[(j + 1) % n]));
+  };
+  // Best (first in scan order) pair so far; a zero-length edge i comes before any (i, j).
+  std::pair<std::size_t, std::size_t> best{n, n};
+  auto offer = [&](std::size_t i, std::size_t j) {
+    if (i < best.first || (i == best.first && j < best.second)) best = {i, j};
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    if (p[i] == p[(i + 1) % n]) offer(i, i);
+  // Sweep the edges' x-extents (the comparisons are exact: interval overlap of the coordinates).
+  struct Box { double x0, x1, y0, y1; std::size_t e; };
+  std::vector<Box> boxes(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Segment_2 si(p[i], p[(i + 1) % n]);
-    if (si.is_degenerate()) return {static_cast<int>(i), static_cast<int>(i)};
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Segment_2 sj(p[j], p[(j + 1) % n]);
-      if (j == i + 1) {
-        if (folds(p[i], p[j], p[(j + 1) % n])) return {static_cast<int>(i), static_cast<int>(j)};
-      } else if (i == 0 && j == n - 1) {
-        if (folds(p[1], p[0], p[n - 1])) return {static_cast<int>(i), static_cast<int>(j)};
-      } else if (CGAL::do_intersect(si, sj)) {
-        return {static_cast<int>(i), static_cast<int>(j)};
-      }
-    }
+    const Vec2 &a = loop[i], &b = loop[(i + 1) % n];
+    boxes[i] = {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y), i};
   }
-  return {0, 0};
+  std::vector<Box> sorted = boxes;
+  std::sort(sorted.begin(), sorted.end(), [](const Box& a, const Box& b) { return a.x0 < b.x0; });
+  std::vector<Box> active;
+  for (const Box& b : sorted) {
+    std::size_t keep = 0;
+    for (const Box& a : active) {
+      if (a.x1 < b.x0) continue; // ends before b starts: never meets a later edge either
+      active[keep++] = a;
+      if (a.y1 < b.y0 || b.y1 < a.y0) continue;
+      const std::size_t i = std::min(a.e, b.e), j = std::max(a.e, b.e);
+      if (cross(i, j)) offer(i, j);
+    }
+    active.resize(keep);
+    active.push_back(b);
+  }
+  if (best.first == n) return {0, 0}; // not simple, but no pair found: report the start
+  return {static_cast<int>(best.first), static_cast<int>(best.second)};
 }
 
 // Points built in code are not checked by the reader: the same checks here, by point index.
@@ -115,8 +141,23 @@ void check_points(const Profile_points& pp) {
 } // namespace
 
 Profile_points read_profile_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open profile file '" + path + "': check the path (profile_csv in the job file)");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error("profile file '" + path + "' is a directory; give the CSV file (profile_csv in the job file)");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw Error("cannot open profile file '" + path + "': check the path (profile_csv in the job file)");
+  // At most max_profile_bytes are read (a device or FIFO could stream without end).
+  constexpr std::size_t max_profile_bytes = std::size_t(64) << 20;
+  std::string text;
+  {
+    std::vector<char> buf(1 << 16);
+    while (file.read(buf.data(), static_cast<std::streamsize>(buf.size())) || file.gcount() > 0) {
+      text.append(buf.data(), static_cast<std::size_t>(file.gcount()));
+      if (text.size() > max_profile_bytes)
+        throw Error("profile file '" + path + "' is larger than 64 MiB (about 2 million points); give fewer points");
+    }
+  }
+  std::istringstream in(text);
   Profile_points pp;
   pp.source = path;
   std::string line;

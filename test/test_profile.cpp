@@ -147,3 +147,14 @@ TEST_CASE("profile: points built in code (no CSV lines) make a tooth or errors n
   mixed.curves[1].points.insert(mixed.curves[1].points.begin() + 10, Vec2{2.5, 30.0});
   CHECK_THROWS_WITH(make_profile_tooth(mixed, {30, 0.0}), Catch::Contains("m.csv: the profile crosses") && Catch::Contains("left_profile point 10"));
 }
+
+TEST_CASE("profile: a crossing in a profile of many points is found quickly, at the right point", "[profile]") {
+  // The crossing search scanned all pairs of edges: hours for 10^5 points. 5 x 20001 points.
+  const Tooth ref = make_rack_tooth(gq_test::paper_gear());
+  Profile_points pp = points_of(ref, 20000);
+  CHECK_NOTHROW(make_profile_tooth(pp, {30, 0.0}));
+  pp.curves[1].points[10000] = {2.5, 30.0};
+  CHECK_THROWS_WITH(make_profile_tooth(pp, {30, 0.0}), Catch::Contains("left_profile point 10000"));
+  // A directory is not read as an empty file.
+  CHECK_THROWS_WITH(read_profile_csv(gq_test::temp_dir("profile_dir")), Catch::Contains("is a directory"));
+}
