@@ -19,6 +19,7 @@ option(GEARQUAD_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GEARQUAD_BUILD_TOOLS "Build the gearquad command-line program" ON)
 
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+include(cmake/sanitizers.cmake)
 find_package(CGAL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(toml11 REQUIRED)
