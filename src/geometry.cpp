@@ -5,6 +5,7 @@
 #include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/intersections.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -97,7 +98,15 @@ double involute_beta(double beta0, double rb, double r) {
   return beta0 - (eps - std::atan(eps));
 }
 
-Flank_geometry make_flank(const Rack_gear_params& P, Flank side) {
+// Centre of the rack's tip fillet circle, from the tooth axis along the rolling line: the rack
+// flank crosses the reference line at pi m / 4 - thinning / 2, the centre lies (hf - rho) below
+// it and rho from the flank line.
+double generating_centre_x(const Rack_gear_params& P, double alpha, double rho) {
+  const double m = P.module, hf = P.dedendum_coef * m;
+  return pi * m / 4.0 - P.thinning / 2.0 + (hf - rho) * std::tan(alpha) + rho / std::cos(alpha);
+}
+
+Flank_geometry make_flank(const Rack_gear_params& P, Flank side, double side_beta) {
   const char* name = side == left_flank ? "left" : "right";
   const Flank_params& F = P.flank[side];
   const double m = P.module, z = P.teeth;
@@ -108,7 +117,6 @@ Flank_geometry make_flank(const Rack_gear_params& P, Flank side) {
   const double xm = P.profile_shift * m;
   const double ra = rp + (P.addendum_coef + P.profile_shift) * m;
   const double rf = rp + xm - hf;
-  const double space_half = pi * m / 2.0; // tooth axis to the middle of the space, on the rolling line
 
   Flank_geometry out;
   out.rb = rp * std::cos(alpha);
@@ -122,18 +130,7 @@ Flank_geometry make_flank(const Rack_gear_params& P, Flank side) {
   g.alpha = alpha;
   g.cy = rf + rho;
   // The centre lies (hf - rho) below the rack reference line and rho from the flank line.
-  g.cx = pi * m / 4.0 - P.thinning / 2.0 + (hf - rho) * std::tan(alpha) + rho / std::cos(alpha);
-  if (g.cx > space_half * (1.0 + 1e-12)) {
-    const double rho_max = (pi * m / 4.0 + P.thinning / 2.0 - hf * std::tan(alpha)) /
-                           ((1.0 - std::sin(alpha)) / std::cos(alpha));
-    if (rho_max <= 0.0)
-      throw Error(std::string("the rack tooth is pointed on the ") + name + " flank (pressure_angle " +
-                  fmt(F.pressure_angle_deg) + " deg with dedendum_coef " + fmt(P.dedendum_coef) +
-                  "): reduce dedendum_coef or the pressure angle");
-    throw Error(std::string("fillet_radius_coef (") + name + " flank) = " + fmt(F.fillet_radius_coef) +
-                " is too large: the rack's tip fillet passes the middle of the tooth space; use at most " +
-                fmt(rho_max / m) + " for this rack");
-  }
+  g.cx = generating_centre_x(P, alpha, rho);
   if (g.cx - rho * std::cos(alpha) < 0.0 && g.cx < 0.0)
     throw Error(std::string("the rack tooth tip is too narrow for the ") + name + " flank: reduce dedendum_coef");
 
@@ -189,7 +186,7 @@ Flank_geometry make_flank(const Rack_gear_params& P, Flank side) {
   // profile's end, so that both curves share P3/P4.
   out.profile = Curve::involute_y(out.rb, beta0, ra, std::max(out.form_radius, out.rb), false);
   const Curve troch = Curve::numeric(eval, theta_start, pi / 2);
-  const double root_beta = g.cx / rp, side_beta = pi / z;
+  const double root_beta = g.cx / rp;
   if (side_beta - root_beta > 1e-14 * side_beta)
     out.fillet = Curve::join({troch, Curve::arc_y({0, 0}, rf, root_beta, side_beta)});
   else
@@ -281,20 +278,71 @@ Tooth make_rack_tooth(const Rack_gear_params& P) {
                 " mm below the root circle (" + fmt(rf) + " mm); the minimum is " + fmt(min_rim) +
                 " mm (min_rim_thickness_coef x m): lower rim_inner_radius");
 
-  Flank_geometry fl[2] = {make_flank(P, left_flank), make_flank(P, right_flank)};
+  // The rack tooth that cuts one tooth space: its left side generates this tooth's right flank
+  // and its right side the next tooth's left flank. Its tip land (at the dedendum line) between
+  // the two tip fillets is pi m / 2 + thinning - hf (tan aL + tan aR) - sum rho (1 - sin a) / cos a;
+  // the rack is valid while that land is not negative, wherever it lies in the space (on an
+  // asymmetric rack it need not straddle the middle of the space).
+  {
+    const double hf = P.dedendum_coef * m;
+    double sharp = pi * m / 2.0 + P.thinning, k[2], rho[2];
+    for (int s = 0; s < 2; ++s) {
+      const double al = P.flank[s].pressure_angle_deg * pi / 180.0;
+      sharp -= hf * std::tan(al);
+      k[s] = (1.0 - std::sin(al)) / std::cos(al);
+      rho[s] = P.flank[s].fillet_radius_coef * m;
+    }
+    const double land = sharp - rho[0] * k[0] - rho[1] * k[1];
+    if (!(sharp > 0.0))
+      throw Error("the rack tooth is pointed: with pressure_angle " + fmt(P.flank[0].pressure_angle_deg) + "/" +
+                  fmt(P.flank[1].pressure_angle_deg) + " deg (left/right) and dedendum_coef " + fmt(P.dedendum_coef) +
+                  " its flanks meet " + fmt(-sharp / m) + " m beyond its tip line (tip land " + fmt(sharp) +
+                  " mm); reduce dedendum_coef below " + fmt((pi / 2.0 + P.thinning / m) / (std::tan(P.flank[0].pressure_angle_deg * pi / 180.0) + std::tan(P.flank[1].pressure_angle_deg * pi / 180.0))) +
+                  " or the pressure angles");
+    if (land < 0.0) {
+      // Name the flank contributing most, and the largest radius of each with the other kept.
+      const int s = rho[1] * k[1] >= rho[0] * k[0] ? 1 : 0;
+      const char* nm[2] = {"left", "right"};
+      const double max_s = std::max(0.0, (sharp - rho[1 - s] * k[1 - s]) / k[s]) / m;
+      const double max_o = std::max(0.0, (sharp - rho[s] * k[s]) / k[1 - s]) / m;
+      const double scale = sharp / (rho[0] * k[0] + rho[1] * k[1]);
+      throw Error(std::string("fillet_radius_coef (") + nm[s] + " flank) = " + fmt(P.flank[s].fillet_radius_coef) +
+                  " is too large: the rack's two tip fillets (" + fmt(P.flank[0].fillet_radius_coef) + "/" +
+                  fmt(P.flank[1].fillet_radius_coef) + " m, left/right) overlap, its tip land of " + fmt(sharp) +
+                  " mm without fillets would be " + fmt(land) + " mm; use at most " + fmt(max_s) + " on the " + nm[s] +
+                  " flank, or " + fmt(max_o) + " on the " + nm[1 - s] + " flank, or both scaled to " +
+                  fmt(P.flank[0].fillet_radius_coef * scale) + "/" + fmt(P.flank[1].fillet_radius_coef * scale));
+    }
+  }
+
+  // Rim sides: the radial lines at -/+ pi/z while the rack's tip land straddles the middle of
+  // the space (every symmetric rack); an asymmetric land off the middle moves the rim side to
+  // the land's end nearest the middle, so that each fillet still ends on the root circle
+  // (the steeper flank's trochoid would otherwise cross the radial line above the root).
+  std::array<double, 2> side_beta{};
+  {
+    std::array<double, 2> cx{};
+    for (int s = 0; s < 2; ++s) {
+      const double al = P.flank[s].pressure_angle_deg * pi / 180.0, rho = P.flank[s].fillet_radius_coef * m;
+      cx[s] = generating_centre_x(P, al, rho);
+    }
+    for (int s = 0; s < 2; ++s) {
+      // In flank s's own frame the land runs from cx[s] / r to 2 pi / z - cx[1 - s] / r.
+      side_beta[s] = std::max(cx[s] / rp, std::min(pi / z, 2.0 * pi / z - cx[1 - s] / rp));
+    }
+  }
+  Flank_geometry fl[2] = {make_flank(P, left_flank, side_beta[left_flank]), make_flank(P, right_flank, side_beta[right_flank])};
   // Pointed tooth: the two flanks meet below the tip circle.
   const double tip_half_sum = fl[0].tip_beta + fl[1].tip_beta;
   if (!(tip_half_sum > 0.0))
     throw Error("pointed tooth: the tip thickness is " + fmt(ra * tip_half_sum) +
                 " mm; reduce addendum_coef or profile_shift (" + fmt(P.profile_shift) + ")");
-
   for (int s = 0; s < 2; ++s) {
     t.base_radius[s] = fl[s].rb;
     t.form_radius[s] = fl[s].form_radius;
     t.undercut[s] = fl[s].undercut;
     t.generating[s] = fl[s].gen;
   }
-  const double side = pi / z;
   t.curves[int(Boundary_curve::right_profile)] = fl[1].profile;
   t.curves[int(Boundary_curve::right_fillet)] = fl[1].fillet;
   t.curves[int(Boundary_curve::left_profile)] = mirror_x(fl[0].profile);
@@ -305,13 +353,13 @@ Tooth make_rack_tooth(const Rack_gear_params& P) {
   t.P[2] = t.curve(Boundary_curve::right_profile).start();
   t.P[3] = t.curve(Boundary_curve::left_fillet).start();
   t.P[4] = t.curve(Boundary_curve::right_fillet).start();
-  t.P[5] = from_polar_y(rf, -side);
-  t.P[6] = from_polar_y(rf, side);
-  t.P[7] = from_polar_y(t.rim_radius, -side);
-  t.P[8] = from_polar_y(t.rim_radius, side);
+  t.P[5] = from_polar_y(rf, -side_beta[left_flank]);
+  t.P[6] = from_polar_y(rf, side_beta[right_flank]);
+  t.P[7] = from_polar_y(t.rim_radius, -side_beta[left_flank]);
+  t.P[8] = from_polar_y(t.rim_radius, side_beta[right_flank]);
   t.curves[int(Boundary_curve::left_rim_side)] = Curve::line(t.P[5], t.P[7]);
   t.curves[int(Boundary_curve::right_rim_side)] = Curve::line(t.P[6], t.P[8]);
-  t.curves[int(Boundary_curve::bottom_rim)] = Curve::arc_y({0, 0}, t.rim_radius, -side, side);
+  t.curves[int(Boundary_curve::bottom_rim)] = Curve::arc_y({0, 0}, t.rim_radius, -side_beta[left_flank], side_beta[right_flank]);
   t.pitch_thickness = pi * m / 2.0 + P.profile_shift * m * (std::tan(fl[0].gen.alpha) + std::tan(fl[1].gen.alpha)) -
                       P.thinning;
 

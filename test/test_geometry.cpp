@@ -266,3 +266,85 @@ TEST_CASE("geometry: every gear of a parameter sweep is valid or a clear error",
   CHECK(valid > 300);
   CHECK(rejected > 0);
 }
+
+TEST_CASE("geometry: an asymmetric rack is rejected only when its tip land is truly empty", "[geometry]") {
+  // [35, 20] deg with a 1.25 m dedendum: the rack's tip land is pi/2 - 1.25 (tan 35 + tan 20)
+  // = 0.2405 m wide without fillets, off the middle of the tooth space.
+  auto p = gq_test::paper_gear();
+  const double m = p.module, aL = 35 * pi / 180, aR = 20 * pi / 180;
+  const double sharp = pi * m / 2 - 1.25 * m * (std::tan(aL) + std::tan(aR));
+  CHECK_THAT(sharp / m, WithinAbs(0.2405, 5e-4));
+  const double kL = (1 - std::sin(aL)) / std::cos(aL), kR = (1 - std::sin(aR)) / std::cos(aR);
+  SECTION("a wide land with tip fillets: a valid tooth whose fillets end on the root circle") {
+    p.flank[0] = {35.0, 0.15};
+    p.flank[1] = {20.0, 0.15};
+    const Tooth t = make_rack_tooth(p);
+    CHECK(check_tooth_simple(t, 256).empty());
+    // Land with fillets 0.057 m; its far end lies left of the middle of the space, so the rim
+    // side moves there: the left (35 deg) fillet is the trochoid alone, ending on the root circle
+    // with its tangent perpendicular to the radius, and the right one runs over the whole land.
+    const double land = sharp - 0.15 * m * (kL + kR);
+    CHECK_THAT(land / m, WithinAbs(0.0574, 5e-4));
+    const Curve& lf = t.curve(Boundary_curve::left_fillet);
+    const Curve& rf = t.curve(Boundary_curve::right_fillet);
+    CHECK(lf.junctions().empty());
+    REQUIRE(rf.junctions().size() == 1);
+    CHECK_THAT(norm(t.P[5]), WithinAbs(t.root_radius, 1e-9));
+    CHECK_THAT(norm(t.P[6]), WithinAbs(t.root_radius, 1e-9));
+    CHECK(norm(lf.end() - t.P[5]) < 1e-9);
+    CHECK(norm(rf.end() - t.P[6]) < 1e-9);
+    CHECK(std::abs(dot(normalized(lf.end()), lf.tangent(1.0))) < 1e-6);
+    CHECK(std::abs(dot(normalized(rf.end()), rf.tangent(1.0))) < 1e-6);
+    // The root arc is the land: its length on the root circle r_f, land / r_p radians.
+    const double arc = rf.length() * (1 - rf.junctions()[0]);
+    CHECK_THAT(arc / t.root_radius, WithinAbs(land / t.pitch_radius, 1e-7));
+    // The rim sides are one pitch apart and the left one moved beyond -pi/z.
+    const double bl = polar_y(t.P[5]), br = polar_y(t.P[6]);
+    CHECK_THAT(br - bl, WithinAbs(2 * pi / p.teeth, 1e-12));
+    CHECK(bl < -pi / p.teeth);
+    CHECK_THAT(polar_y(t.P[7]), WithinAbs(bl, 1e-12));
+    CHECK_THAT(polar_y(t.P[8]), WithinAbs(br, 1e-12));
+    // Neighbouring teeth share their rim sides, and the whole gear closes.
+    const Section s = make_section(t, 3);
+    for (int k = -1; k < 1; ++k)
+      for (double u : {0.0, 0.5, 1.0})
+        CHECK(norm(s.curve(k, Boundary_curve::right_rim_side).point(u) - s.curve(k + 1, Boundary_curve::left_rim_side).point(u)) < 1e-12);
+    // The mirrored rack [20, 35] gives the mirrored tooth.
+    auto q = p;
+    std::swap(q.flank[0], q.flank[1]);
+    const Tooth tm = make_rack_tooth(q);
+    for (double u : {0.0, 0.4, 1.0}) {
+      const Vec2 a = t.curve(Boundary_curve::left_fillet).point(u), b = tm.curve(Boundary_curve::right_fillet).point(u);
+      CHECK(norm(Vec2{-a.x, a.y} - b) < 1e-9);
+    }
+  }
+  SECTION("the same land without fillets is valid; a symmetric rack keeps its rim sides at -/+ pi/z") {
+    p.flank[0] = {35.0, 0.0};
+    p.flank[1] = {20.0, 0.0};
+    CHECK(check_tooth_simple(make_rack_tooth(p), 256).empty());
+    const Tooth s = make_rack_tooth(gq_test::paper_gear());
+    CHECK_THAT(polar_y(s.P[6]), WithinAbs(pi / 30, 1e-15));
+    CHECK_THAT(polar_y(s.P[5]), WithinAbs(-pi / 30, 1e-15));
+  }
+  SECTION("fillets that overlap on the land: the error names the flank and the largest radius") {
+    p.flank[0] = {35.0, 0.25};
+    p.flank[1] = {20.0, 0.25};
+    CHECK_THROWS_WITH(make_rack_tooth(p), Catch::Contains("fillet_radius_coef (right flank) = 0.25 is too large") &&
+                                              Catch::Contains("tip fillets") && Catch::Contains("use at most"));
+    // The radius the message proposes for the right flank is the limit.
+    const double right_max = (sharp - 0.25 * m * kL) / kR / m;
+    p.flank[1].fillet_radius_coef = right_max * (1 - 1e-9);
+    CHECK_NOTHROW(make_rack_tooth(p));
+    p.flank[1].fillet_radius_coef = right_max * (1 + 1e-6);
+    CHECK_THROWS_WITH(make_rack_tooth(p), Catch::Contains(std::to_string(right_max).substr(0, 6)) && Catch::Contains("on the right flank"));
+  }
+  SECTION("a truly pointed rack: its flanks meet before the dedendum line") {
+    p.flank[0] = {40.0, 0.0};
+    p.flank[1] = {40.0, 0.0};
+    CHECK_THROWS_WITH(make_rack_tooth(p), Catch::Contains("the rack tooth is pointed") && Catch::Contains("dedendum_coef 1.25") &&
+                                              Catch::Contains("reduce dedendum_coef below 0.936"));
+    p.dedendum_coef = 0.93;
+    p.addendum_coef = 0.7;
+    CHECK_NOTHROW(make_rack_tooth(p));
+  }
+}
