@@ -36,6 +36,7 @@ add_library(gearquad
   src/mesh_checks.cpp
   src/refinement.cpp
   src/contact.cpp
+  src/hertz.cpp src/pair_analysis.cpp
   src/auto_areas.cpp
   src/pipeline.cpp
   src/quality.cpp
