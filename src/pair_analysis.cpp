@@ -212,11 +212,12 @@ struct Mesh_geometry {
     for (int j = j0 - K; j <= j0 + K; ++j) v = std::max(v, touch(j, c - j, phi).value);
     return v;
   }
-  // Pair (k1, c - k1) in contact on both profiles at phi.
-  bool in_contact(int k1, int c, double phi, double tol) const {
+  // Pair (k1, c - k1) touches on both profiles at phi (the pair alone), and, when `binding`,
+  // no other pair holds gear 2 off it by more than tol.
+  bool in_contact(int k1, int c, double phi, double tol, bool binding_only) const {
     const Touch t = touch(k1, c - k1, phi);
     if (!t.valid || !t.interior) return false;
-    return t.value >= binding(c, phi) - tol;
+    return !binding_only || t.value >= binding(c, phi) - tol;
   }
 };
 
@@ -228,13 +229,12 @@ struct Pair_views {
   const Mesh_geometry& side(Mesh_side s) const { return s == drive_side ? drive : coast; }
 };
 
-constexpr double binding_tol = 1e-9;
-
 struct Sweep { bool found = false; double lo = 0, hi = 0; int k1 = 0, c = 0; };
 
 // The interval of gear-1 rotations (in this side's frame) over which one tooth pair touches on
-// its profiles, starting from phi0.
-Sweep contact_interval(const Mesh_geometry& g, double phi0) {
+// its profiles, starting from phi0; tol < 0: the pair alone, else binding within tol (rad).
+Sweep contact_interval(const Mesh_geometry& g, double phi0, double tol = -1.0) {
+  const bool binding_only = tol >= 0.0;
   Sweep s;
   s.c = g.find_partner_sum(phi0);
   const double h = g.p1 / 32.0;
@@ -244,7 +244,7 @@ Sweep contact_interval(const Mesh_geometry& g, double phi0) {
   for (int i = 0; i <= 48 && !ok; ++i)
     for (int sg : {1, -1}) {
       const double phi = phi0 + sg * i * h;
-      if (g.in_contact(0, s.c, phi, binding_tol)) { start = phi; ok = true; break; }
+      if (g.in_contact(0, s.c, phi, tol, binding_only)) { start = phi; ok = true; break; }
       if (i == 0) break;
     }
   if (!ok) return s;
@@ -255,12 +255,12 @@ Sweep contact_interval(const Mesh_geometry& g, double phi0) {
     const double step = g.p1 / 16.0;
     for (int i = 1; i <= 16 * 4; ++i) {
       out = start + dir * i * step;
-      if (!g.in_contact(0, s.c, out, binding_tol)) break;
+      if (!g.in_contact(0, s.c, out, tol, binding_only)) break;
       in = out;
     }
     for (int it = 0; it < 48; ++it) {
       const double mid = 0.5 * (in + out);
-      (g.in_contact(0, s.c, mid, binding_tol) ? in : out) = mid;
+      (g.in_contact(0, s.c, mid, tol, binding_only) ? in : out) = mid;
     }
     return 0.5 * (in + out);
   };
@@ -316,6 +316,34 @@ std::string range_text(const Centre_distance_range& r) {
   return s;
 }
 
+// Root of f(x) = target for f increasing on [lo, hi]; f may be NaN (undefined) towards hi,
+// which counts as above the target. Illinois regula falsi while both ends are defined,
+// bisection otherwise and every eighth step.
+template <class F> double solve_increasing(F f, double lo, double hi, double target, double xtol) {
+  double flo = f(lo) - target, fhi = f(hi) - target;
+  if (flo >= 0.0) return lo;
+  if (fhi < 0.0) return hi;
+  int side = 0;
+  for (int it = 0; it < 200 && hi - lo > xtol; ++it) {
+    double x = 0.5 * (lo + hi);
+    if (std::isfinite(flo) && std::isfinite(fhi) && it % 8 != 7) {
+      const double xs = lo - flo * (hi - lo) / (fhi - flo);
+      if (xs > lo && xs < hi) x = xs;
+    }
+    const double fx = f(x) - target;
+    if (fx < 0.0) {
+      lo = x; flo = fx;
+      if (side == -1) fhi *= 0.5;
+      side = -1;
+    } else { // above, or undefined
+      hi = x; fhi = fx;
+      if (side == 1) flo *= 0.5;
+      side = 1;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
 double involute_ratio(double ra1, double rb1, double ra2, double rb2, double a, double alpha_w, double pb) {
   return (std::sqrt(ra1 * ra1 - rb1 * rb1) + std::sqrt(ra2 * ra2 - rb2 * rb2) - a * std::sin(alpha_w)) / pb;
 }
@@ -350,16 +378,9 @@ Centre_distance_range centre_distance_range(const Tooth& g1, const Tooth& g2, do
   auto j = [&](double a) {
     try { return pair_backlash_normal(g1, g2, a); } catch (const Error&) { return pair_analysis_nan; }
   };
-  // Backlash grows with the centre distance: bisect for j = 0 and j = -allowed.
+  // Backlash grows with the centre distance.
   auto solve = [&](double target) {
-    double lo = r.tip_root_limit + 1e-9 * span, hi = r.max_tips - 1e-9 * span;
-    const double jl = j(lo);
-    if (!(jl < target)) return lo;
-    for (int it = 0; it < 50 && hi - lo > 1e-10 * span; ++it) {
-      const double mid = 0.5 * (lo + hi), jm = j(mid);
-      (!(jm >= target) ? lo : hi) = mid;
-    }
-    return hi;
+    return solve_increasing(j, r.tip_root_limit + 1e-9 * span, r.max_tips - 1e-9 * span, target, 1e-10 * span);
   };
   r.zero_backlash = solve(0.0);
   r.min = allowed > 0 ? solve(-allowed) : r.zero_backlash;
@@ -367,12 +388,9 @@ Centre_distance_range centre_distance_range(const Tooth& g1, const Tooth& g2, do
   auto eps = [&](double a) {
     try { return pair_contact_ratio(g1, g2, a); } catch (const Error&) { return 0.0; }
   };
-  double lo = r.min, hi = r.max_tips;
-  if (eps(lo + 1e-9 * span) < 1.0) return r;
-  for (int it = 0; it < 30 && hi - lo > 1e-7 * span; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (eps(mid) >= 1.0 ? lo : hi) = mid;
-  }
+  if (eps(r.min + 1e-9 * span) < 1.0) return r;
+  // The contact ratio falls as the centre distance grows: solve -eps = -1.
+  const double lo = solve_increasing([&](double a) { return -eps(a); }, r.min + 1e-9 * span, r.max_tips - 1e-9 * span, -1.0, 1e-8 * span);
   r.max_contact_ratio_one = lo;
   return r;
 }
@@ -449,6 +467,12 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
                   "or miss its flanks); " + range_text(centre_distance_range(g1, g2, o.allowed_interference)));
     }
     S.contact_ratio = (sw.hi - sw.lo) / p1;
+    try {
+      const Sweep su = contact_interval(v.side(static_cast<Mesh_side>(s)), phi_s, o.contact_tolerance);
+      S.contact_ratio_unloaded = su.found ? (su.hi - su.lo) / p1 : 0.0;
+    } catch (const Error&) {
+      S.contact_ratio_unloaded = 0.0;
+    }
     S.tooth1 = sw.k1;
     S.tooth2 = sw.c - sw.k1;
     S.contact_start_rotation1 = s == drive_side ? sw.lo : -sw.hi;
@@ -480,15 +504,8 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
     // Zero-backlash distance: only the bisection of the range (not the contact ratio limit).
     const double lo0 = tip_root_limit(g1, g2), hi0 = ra1 + ra2, span = hi0 - lo0;
     auto j = [&](double aa) { try { return pair_backlash_normal(g1, g2, aa, phi); } catch (const Error&) { return pair_analysis_nan; } };
-    double lo = lo0 + 1e-9 * span, hi = hi0 - 1e-9 * span;
-    if (!(j(lo) < 0)) r.zero_backlash_centre_distance = lo0;
-    else {
-      for (int it = 0; it < 50 && hi - lo > 1e-10 * span; ++it) {
-        const double mid = 0.5 * (lo + hi), jm = j(mid);
-        (!(jm >= 0) ? lo : hi) = mid;
-      }
-      r.zero_backlash_centre_distance = hi;
-    }
+    const double lo = lo0 + 1e-9 * span;
+    r.zero_backlash_centre_distance = !(j(lo) < 0) ? lo0 : solve_increasing(j, lo, hi0 - 1e-9 * span, 0.0, 1e-10 * span);
   }
 
   // The contacts at the position: the tooth contact analysis the FE model uses.

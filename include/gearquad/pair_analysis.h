@@ -9,8 +9,8 @@
 // Every figure is computed from the flanks as they are (involutes ending at the form circle,
 // splines of a profile CSV), by the unloaded contact of tooth pairs over positions:
 //   - contact ratio: the range of gear-1 rotations over which one tooth pair touches on both
-//     active profiles (not at an end of either) while binding (no other pair holds gear 2 off
-//     it by more than the tolerance), divided by the angular pitch 2 pi / z1;
+//     active profiles (not at an end of either), divided by the angular pitch 2 pi / z1; the
+//     unloaded contact ratio also requires that pair to bind (no other pair holding gear 2 off);
 //   - backlash: with the drive flanks touching, the further rotation of gear 2 until its coast
 //     flanks touch (negative: the coast flanks overlap, interference);
 //   - zero-backlash centre distance: where that rotation vanishes, at the pitch-point position.
@@ -42,8 +42,14 @@ struct Side_analysis {
   /// acos((rb1 + rb2) / a) of this side's flanks, degrees; NaN when a base radius is unknown
   /// (teeth from points).
   double operating_pressure_angle_deg = pair_analysis_nan;
-  /// Transverse contact ratio from the sweep over positions (the flanks as they are).
+  /// Transverse contact ratio from the sweep over positions, the flanks as they are: the
+  /// rotations over which one tooth pair (on its own) touches with both contact points strictly
+  /// inside the two profiles (tangent flanks, not an edge), over the angular pitch.
   double contact_ratio = 0.0;
+  /// The same, counting only positions where that pair also binds, i.e. no other pair holds
+  /// gear 2 off it by more than options.contact_tolerance: the unloaded contact ratio. Equal
+  /// to contact_ratio for conjugate flanks; shorter with tip relief or other modifications.
+  double contact_ratio_unloaded = 0.0;
   /// Involute closed forms, NaN for teeth from points:
   /// tip circles: (sqrt(ra1^2 - rb1^2) + sqrt(ra2^2 - rb2^2) - a sin(alpha_w)) / (2 pi rb1 / z1);
   /// active: the same path of contact also limited by each gear's form circle (P3/P4 radius).
