@@ -236,7 +236,14 @@ struct Sweep { bool found = false; double lo = 0, hi = 0; int k1 = 0, c = 0; };
 Sweep contact_interval(const Mesh_geometry& g, double phi0, double tol = -1.0) {
   const bool binding_only = tol >= 0.0;
   Sweep s;
-  s.c = g.find_partner_sum(phi0);
+  for (int i = 0;; ++i) { // the meshing pairs, from the first position where any pair meshes
+    try {
+      s.c = g.find_partner_sum(phi0 + i * g.p1 / 8.0);
+      break;
+    } catch (const Error&) {
+      if (i == 7) throw;
+    }
+  }
   const double h = g.p1 / 32.0;
   // A position with tooth 0 of gear 1 in contact, nearest phi0.
   double start = 0;
@@ -247,7 +254,40 @@ Sweep contact_interval(const Mesh_geometry& g, double phi0, double tol = -1.0) {
       if (g.in_contact(0, s.c, phi, tol, binding_only)) { start = phi; ok = true; break; }
       if (i == 0) break;
     }
-  if (!ok) return s;
+  if (!ok) {
+    // A contact interval narrower than the scan step: between a position where the pair would
+    // touch with an edge on the entering side (gear 1's root end or gear 2's tip) and one on the
+    // leaving side (or where it no longer overlaps), the pair touches on both profiles, if
+    // anywhere; bisect for it.
+    // With phi increasing (against the drive) a pair meets: no overlap, the leaving edge (gear
+    // 1's tip or gear 2's root end), contact on both profiles, the entering edge (gear 1's root
+    // end or gear 2's tip), no overlap: an order -1 / 0 / +1 to bisect on, no overlap counting
+    // as the end of the bracket it is on.
+    auto order = [&](double phi, int none) {
+      const Touch t = g.touch(0, s.c, phi);
+      if (!t.valid) return none;
+      if (t.interior) return 0;
+      return t.t1 <= 0.0 || t.t2 >= 1.0 ? -1 : 1;
+    };
+    for (int i = -48; i < 48 && !ok; ++i) {
+      double a = phi0 + i * h, b = a + h;
+      const bool a_none = !g.touch(0, s.c, a).valid, b_none = !g.touch(0, s.c, b).valid;
+      if (a_none && b_none) continue;
+      const int none = a_none ? -1 : 1; // which end the non-overlapping positions are on
+      const int oa = order(a, -1), ob = order(b, 1);
+      if (!(oa < 0 && ob > 0)) continue;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (a + b);
+        const int om = order(mid, none);
+        if (om == 0) {
+          if (g.in_contact(0, s.c, mid, tol, binding_only)) { start = mid; ok = true; }
+          break;
+        }
+        (om < 0 ? a : b) = mid;
+      }
+    }
+    if (!ok) return s;
+  }
   s.found = true;
   s.k1 = 0;
   auto edge = [&](double dir) {
@@ -289,8 +329,10 @@ Backlash backlash_at(const Pair_views& v, double phi) {
   const double r2c = -bestv;
   const double p2 = v.drive.p2;
   double d = std::fmod(r2c - r2d, p2);
-  if (d > 0.5 * p2) d -= p2;
-  if (d <= -0.5 * p2) d += p2;
+  // The coast touch is known modulo the pitch; interference beyond a quarter pitch cannot
+  // occur above the tip/root limit, while a large backlash may exceed half a pitch.
+  if (d > 0.75 * p2) d -= p2;
+  if (d <= -0.25 * p2) d += p2;
   Backlash b;
   b.angle = d;
   b.lever = std::abs(cross(bt.world - v.coast.O2, normalized(bt.normal)));
@@ -307,12 +349,14 @@ double tip_root_limit(const Tooth& g1, const Tooth& g2) {
 }
 
 std::string range_text(const Centre_distance_range& r) {
-  std::string s = "centre distances from " + mm(r.min);
+  std::string s;
   if (std::isnan(r.max_contact_ratio_one))
-    s += " up: the contact ratio stays below 1 (tip circles overlap up to " + mm(r.max_tips) + ")";
+    s = "no centre distance gives a contact ratio of at least 1 (it is " + fmt(r.contact_ratio_at_min, 4) + " at " + mm(r.min) + ")";
   else
-    s += " to " + mm(r.max_contact_ratio_one) + " mesh with a contact ratio of at least 1 (the tip circles overlap up to " +
-         mm(r.max_tips) + ")";
+    s = "centre distances from " + mm(r.min) + " to " + mm(r.max_contact_ratio_one) + " mesh with a contact ratio of at least 1";
+  if (!std::isnan(r.max_meshing))
+    s += "; from " + mm(r.min) + " to " + mm(r.max_meshing) + " the active profiles meet at all";
+  s += " (the tip circles overlap up to " + mm(r.max_tips) + ", the tips reach the other root circle below " + mm(r.tip_root_limit) + ")";
   return s;
 }
 
@@ -388,8 +432,11 @@ Centre_distance_range centre_distance_range(const Tooth& g1, const Tooth& g2, do
   auto eps = [&](double a) {
     try { return pair_contact_ratio(g1, g2, a); } catch (const Error&) { return 0.0; }
   };
-  if (eps(r.min + 1e-9 * span) < 1.0) return r;
-  // The contact ratio falls as the centre distance grows: solve -eps = -1.
+  // The contact ratio falls as the centre distance grows: solve -eps = -1 and -eps = 0.
+  r.contact_ratio_at_min = eps(r.min + 1e-9 * span);
+  if (r.contact_ratio_at_min > 0.0)
+    r.max_meshing = solve_increasing([&](double a) { return -eps(a); }, r.min + 1e-9 * span, r.max_tips - 1e-9 * span, -1e-9, 1e-8 * span);
+  if (r.contact_ratio_at_min < 1.0) return r;
   const double lo = solve_increasing([&](double a) { return -eps(a); }, r.min + 1e-9 * span, r.max_tips - 1e-9 * span, -1.0, 1e-8 * span);
   r.max_contact_ratio_one = lo;
   return r;
@@ -419,11 +466,15 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
   const double p1 = 2 * pi / z1;
 
   // The position.
-  double phi;
+  double phi = o.rotation1;
+  bool pitch_on_profile = true;
   if (o.at_pitch_point) {
-    phi = rotation_at_pitch_point(g1, g2, a);
-  } else {
-    phi = o.rotation1;
+    try {
+      phi = rotation_at_pitch_point(g1, g2, a);
+    } catch (const Error&) { // the operating pitch circle misses gear 1's profile
+      pitch_on_profile = false;
+      phi = 0.0;
+    }
   }
 
   // Both sides: operating pressure angle, contact ratio.
@@ -487,6 +538,13 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
   if (r.side[coast_side].contact_ratio > 0 && r.side[coast_side].contact_ratio < 1.0)
     r.warnings.push_back("the transverse contact ratio of the left (coast) flanks is " + fmt(r.side[coast_side].contact_ratio, 4) + " < 1");
 
+  const Side_analysis& D = r.side[drive_side];
+  if (!pitch_on_profile)
+    throw Error(at + "the operating pitch circle (radius " + mm(r.operating_pitch_radius1) + " on gear 1) misses gear 1's right profile (radii " +
+                mm(norm(g1.curve(Boundary_curve::right_profile).end())) + " to " + mm(norm(g1.curve(Boundary_curve::right_profile).start())) +
+                "), so no pair touches at the pitch point; tooth 0 meshes for gear-1 rotations from " + fmt(deg(D.contact_start_rotation1)) +
+                " to " + fmt(deg(D.contact_end_rotation1)) + " deg: give one of those as the position ([refinement] rotation)");
+
   // Backlash or interference.
   const Backlash b = backlash_at(v, phi);
   r.backlash_angle2 = b.angle;
@@ -533,14 +591,15 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
     r.contacts.push_back(pc);
   }
   if (!any_on_profiles) {
-    const Side_analysis& S = r.side[drive_side];
+    const Side_analysis& S = D;
     // Tooth 0 (k1 = tracked tooth) is in contact for rotations [start, end] + k * pitch.
     const double k = std::floor((phi - S.contact_start_rotation1) / p1);
     const double s0 = S.contact_start_rotation1 + k * p1, e0 = S.contact_end_rotation1 + k * p1;
-    throw Error("rotation of gear 1 = " + fmt(deg(phi)) + " deg: no tooth pair touches on its profiles there (" +
+    throw Error(std::string(o.at_pitch_point ? "at the pitch point (" : "at ") + "rotation of gear 1 = " + fmt(deg(phi)) +
+                (o.at_pitch_point ? " deg)" : " deg") + ": no tooth pair touches on its profiles there (" +
                 (c.contacts.empty() ? std::string("no contact at all") : std::string("only an edge touches")) +
                 "); tooth pairs mesh for gear-1 rotations from " + fmt(deg(s0)) + " to " + fmt(deg(e0)) + " deg (repeating every " +
-                fmt(deg(p1)) + " deg; contact ratio " + fmt(S.contact_ratio, 4) + "): pick a rotation in that range or contact = \"pitch_point\"");
+                fmt(deg(p1)) + " deg; contact ratio " + fmt(S.contact_ratio, 4) + "): give a rotation in that range as the position ([refinement] rotation)");
   }
   return r;
 }

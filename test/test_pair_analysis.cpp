@@ -197,6 +197,20 @@ TEST_CASE("pair analysis: an undercut pinion with contact ratio below 1 is a war
   const Pair_analysis in = analyse_pair(p.g1, p.g2, p.a, o);
   REQUIRE(in.contacts.size() == 1);
   CHECK(in.contacts.front().on_profiles);
+  // Farther apart the pitch point leaves the path of contact (the undercut pinion's involute
+  // ends above it): an error with the rotations that do mesh.
+  CHECK_THROWS_WITH(analyse_pair(p.g1, p.g2, 80.0), Contains("at the pitch point (rotation of gear 1 = ") &&
+                                                        Contains("no tooth pair touches on its profiles there") &&
+                                                        Contains("contact ratio 0.15") && Contains("[refinement] rotation"));
+  // Farther still, the active profiles never meet though the tip circles overlap (up to 81 mm).
+  const Centre_distance_range cr = centre_distance_range(p.g1, p.g2);
+  CHECK(std::isnan(cr.max_contact_ratio_one));
+  CHECK_THAT(cr.contact_ratio_at_min, WithinAbs(involute_ratio_active(p.g1, p.g2, cr.min, 1), 1e-6));
+  const double a_meet = bisect([&](double a) { return -involute_ratio_active(p.g1, p.g2, a, 1); }, 76.0, 80.99);
+  CHECK_THAT(cr.max_meshing, WithinAbs(a_meet, 1e-5));
+  CHECK_THROWS_WITH(analyse_pair(p.g1, p.g2, 80.9), Contains("centre_distance = 80.9 mm: the active profiles of the right flanks never meet") &&
+                                                        Contains("no centre distance gives a contact ratio of at least 1 (it is 0.9") &&
+                                                        Contains("the active profiles meet at all"));
 }
 
 TEST_CASE("pair analysis of the spread in data/pairs against the involute closed forms", "[pair]") {

@@ -106,10 +106,12 @@ double pair_contact_ratio(const Tooth& gear1, const Tooth& gear2, double centre_
 /// Centre distances at which the pair meshes: from `min` (the larger of the tip/root clearance
 /// limit and the distance where the coast interference equals `allowed_interference`) to
 /// `max_contact_ratio_one` (drive-side contact ratio down to 1; NaN when it is below 1 already
-/// at `min`); the tip circles still overlap up to `max_tips` = ra1 + ra2.
+/// at `min`), and on to `max_meshing` where the active profiles stop meeting (contact ratio 0;
+/// NaN when they never meet); the tip circles overlap up to `max_tips` = ra1 + ra2.
 struct Centre_distance_range {
-  double min = 0.0, max_contact_ratio_one = pair_analysis_nan, max_tips = 0.0;
+  double min = 0.0, max_contact_ratio_one = pair_analysis_nan, max_meshing = pair_analysis_nan, max_tips = 0.0;
   double tip_root_limit = 0.0, zero_backlash = 0.0;
+  double contact_ratio_at_min = 0.0; ///< drive side, at `min`
 };
 Centre_distance_range centre_distance_range(const Tooth& gear1, const Tooth& gear2, double allowed_interference = 0.0);
 
