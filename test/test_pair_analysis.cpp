@@ -271,3 +271,123 @@ TEST_CASE("pair analysis of teeth from points: numeric contact ratio, no closed 
   CHECK_THAT(r.contacts.front().pressure_angle_deg, WithinAbs(20.0, 1e-2));
   CHECK(std::abs(r.backlash_normal) < 1e-4);
 }
+
+namespace {
+
+// ISO 6336-3:2006 section 6 closed forms for a symmetric rack-generated spur tooth (no
+// protuberance), written out independently of the geometry: s_Fn, rho_F, and h_F, alpha_F,
+// Y_F, Y_S for the load at diameter d_e (method B: the outer point of single pair contact;
+// method C: the tip).
+struct Iso_ref { double sFn, rhoF, hF, aF, YF, YS; };
+Iso_ref iso_closed_form(double m, int z, double x, double alpha_deg, double hfP, double rhofP, double de) {
+  const double an = alpha_deg * pi / 180, zn = z;
+  const double E = pi / 4 * m - hfP * m * std::tan(an) - (1 - std::sin(an)) * rhofP * m / std::cos(an);
+  const double G = rhofP - hfP + x;
+  const double H = 2 / zn * (pi / 2 - E / m) - pi / 3;
+  double th = pi / 6;
+  for (int i = 0; i < 200; ++i) th = 2 * G / zn * std::tan(th) - H;
+  Iso_ref r;
+  r.sFn = m * (zn * std::sin(pi / 3 - th) + std::sqrt(3.0) * (G / std::cos(th) - rhofP));
+  r.rhoF = m * (rhofP + 2 * G * G / (std::cos(th) * (zn * std::cos(th) * std::cos(th) - 2 * G)));
+  const double d = m * z, db = d * std::cos(an), ae = std::acos(db / de);
+  const double ge = 1 / zn * (pi / 2 + 2 * x * std::tan(an)) + inv(an) - inv(ae);
+  const double aF = ae - ge;
+  r.hF = m * 0.5 * ((std::cos(ge) - std::sin(ge) * std::tan(aF)) * de / m - zn * std::cos(pi / 3 - th) - G / std::cos(th) + rhofP);
+  r.aF = aF * 180 / pi;
+  r.YF = 6 * r.hF / m * std::cos(aF) / (std::pow(r.sFn / m, 2) * std::cos(an));
+  const double L = r.sFn / r.hF, qs = r.sFn / (2 * r.rhoF);
+  r.YS = (1.2 + 0.13 * L) * std::pow(qs, 1 / (1.21 + 2.3 / L));
+  return r;
+}
+
+} // namespace
+
+TEST_CASE("ISO 6336-3 root stress: the tooth's own geometry reproduces ISO's closed forms", "[pair][iso]") {
+  int checked = 0;
+  for (int z : {12, 17, 30, 60, 150})
+    for (double x : {-0.3, 0.0, 0.5})
+      for (double rho : {0.25, 0.38}) {
+        auto p = gq_test::paper_gear();
+        p.teeth = z;
+        p.profile_shift = x;
+        p.flank[0] = p.flank[1] = {20.0, rho};
+        Tooth t;
+        try {
+          t = make_rack_tooth(p);
+        } catch (const Error& e) { // strong undercut with the larger fillet: no valid tooth to check
+          CHECK_THAT(e.what(), Contains("undercut"));
+          continue;
+        }
+        ++checked;
+        INFO("z = " << z << ", x = " << x << ", rho = " << rho);
+        // Method C: load at the tip (t = 0 on the profile).
+        const Iso_ref c = iso_closed_form(2.0, z, x, 20.0, 1.25, rho, 2 * t.tip_radius);
+        const Iso6336_root_stress s = iso6336_root_stress(t, right_flank, 0.0, 1000.0, 20.0);
+        CHECK_THAT(s.s_Fn, WithinAbs(c.sFn, 1e-7));
+        CHECK_THAT(s.rho_F, WithinAbs(c.rhoF, 1e-5));
+        CHECK_THAT(s.h_F, WithinAbs(c.hF, 1e-7));
+        CHECK_THAT(s.alpha_Fen_deg, WithinAbs(c.aF, 1e-6));
+        CHECK_THAT(s.Y_F, WithinAbs(c.YF, 1e-6));
+        CHECK_THAT(s.Y_S, WithinAbs(c.YS, 1e-5));
+        // The left flank of a symmetric tooth gives the same.
+        const Iso6336_root_stress l = iso6336_root_stress(t, left_flank, 0.0, 1000.0, 20.0);
+        CHECK_THAT(l.Y_F, WithinAbs(s.Y_F, 1e-6));
+        CHECK_THAT(l.Y_S, WithinAbs(s.Y_S, 1e-5));
+        // sigma_F0 = F_t / (b m) Y_F Y_S with F_t = F_n cos(alpha_n).
+        CHECK_THAT(s.sigma_F0, WithinAbs(s.tangential_force / (20.0 * 2.0) * s.Y_F * s.Y_S, 1e-9));
+      }
+  CHECK(checked >= 26);
+  // The ISO 53 profile A rack (rho_fP = 0.38): the familiar tabulated Y_Fa = 2.52, Y_Sa = 1.63 at z = 30, x = 0.
+  auto p = gq_test::paper_gear();
+  p.flank[0] = p.flank[1] = {20.0, 0.38};
+  const Iso6336_root_stress a = iso6336_root_stress(make_rack_tooth(p), right_flank, 0.0, 1000.0, 20.0);
+  CHECK_THAT(a.Y_F, WithinAbs(2.52, 0.02));
+  CHECK_THAT(a.Y_S, WithinAbs(1.63, 0.02));
+}
+
+TEST_CASE("ISO 6336-3 method B on the paper's pair: load at the outer point of single pair contact", "[pair][iso]") {
+  const Pair p = paper();
+  const Pair_analysis r = analyse_pair(p.g1, p.g2, p.a);
+  const double eps = r.side[drive_side].contact_ratio;
+  const double ra = p.g1.tip_radius, rb = p.g1.base_radius[right_flank];
+  // ISO: d_en = 2 sqrt((sqrt(ra^2 - rb^2) - pi d cos(alpha) / z (eps - 1))^2 + rb^2).
+  const double de = 2 * std::sqrt(std::pow(std::sqrt(ra * ra - rb * rb) - pi * 60 * std::cos(20 * pi / 180) / 30 * (eps - 1), 2) + rb * rb);
+  const Iso_ref b = iso_closed_form(2.0, 30, 0.0, 20.0, 1.25, 0.25, de);
+  const double te = gq_test::t_at_radius(p.g1.curve(Boundary_curve::right_profile), de / 2);
+  const double Fn = 120000.0 / rb; // torque / base radius, N
+  const Iso6336_root_stress s = iso6336_root_stress(p.g1, right_flank, te, Fn, 20.0);
+  CHECK_THAT(s.Y_F, WithinAbs(b.YF, 1e-6));
+  CHECK_THAT(s.Y_S, WithinAbs(b.YS, 1e-5));
+  CHECK(s.q_s_in_range);
+  // F_t = 2 T / d = 4000 N: sigma_F0 = 4000 / (20 * 2) Y_F Y_S.
+  CHECK_THAT(s.tangential_force, WithinAbs(4000.0, 1e-6));
+  CHECK_THAT(s.sigma_F0, WithinAbs(100.0 * b.YF * b.YS, 1e-4));
+  // At the pitch point (the position the FE model uses) the moment arm is shorter.
+  const Pair_contact& c = r.contacts.front();
+  const Iso6336_root_stress q = iso6336_root_stress(p.g1, right_flank, c.point.t1, Fn, 20.0);
+  CHECK(q.h_F < s.h_F);
+  CHECK(q.sigma_F0 < s.sigma_F0);
+}
+
+TEST_CASE("ISO 6336-3 root stress, generalised to asymmetric teeth and checked for errors", "[pair][iso]") {
+  auto p = gq_test::paper_gear();
+  p.flank[0] = {35.0, 0.15};
+  p.flank[1] = {20.0, 0.15};
+  const Tooth t = make_rack_tooth(p);
+  const Iso6336_root_stress r = iso6336_root_stress(t, right_flank, 0.3, 1000.0, 20.0);
+  const Iso6336_root_stress l = iso6336_root_stress(t, left_flank, 0.3, 1000.0, 20.0);
+  // The section is the chord of the two different 30-degree points, the same for both loads.
+  CHECK_THAT(r.s_Fn, WithinAbs(l.s_Fn, 1e-12));
+  CHECK(norm(r.tension_point - l.compression_point) < 1e-12);
+  // Moment and stress from the construction: 6 F_n cos(alpha_Fen) h_F Y_S / (b s_Fn^2).
+  for (const auto* s : {&r, &l}) {
+    CHECK_THAT(s->bending_moment, WithinAbs(1000.0 * std::cos(s->alpha_Fen_deg * pi / 180) * s->h_F, 1e-9));
+    CHECK_THAT(s->sigma_F0, WithinAbs(6 * s->bending_moment * s->Y_S / (20.0 * s->s_Fn * s->s_Fn), 1e-9));
+    // The load line passes through the point h_F above the chord's middle on its mid-normal.
+    const Vec2 e = normalized(s->tension_point - s->compression_point);
+    const Vec2 M = (s->tension_point + s->compression_point) * 0.5, X = M + perp_left(e) * s->h_F * (e.x > 0 ? 1.0 : -1.0);
+    CHECK(std::abs(cross(s->load_direction, X - s->load_point)) < 1e-9);
+  }
+  CHECK_THROWS_WITH(iso6336_root_stress(t, right_flank, 0.3, -1.0, 20.0), Contains("normal force -1 N"));
+  CHECK_THROWS_WITH(iso6336_root_stress(t, right_flank, 0.3, 1.0, 0.0), Contains("facewidth = 0 mm"));
+}

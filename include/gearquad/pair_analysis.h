@@ -115,4 +115,37 @@ struct Centre_distance_range {
 };
 Centre_distance_range centre_distance_range(const Tooth& gear1, const Tooth& gear2, double allowed_interference = 0.0);
 
+/// ISO 6336-3 method B nominal tooth-root stress, sigma_F0 = F_t / (b m_n) Y_F Y_S, for a normal
+/// load at a given point of the loaded flank's profile, from the tooth's own geometry:
+///   - the critical section joins the two 30-degree tangent points of the fillets (the points of
+///     iso6336_fillet_t); s_Fn is its length;
+///   - the load line (the flank normal at the load point, into the tooth) meets the section's
+///     mid-normal (the tooth centreline of a symmetric tooth) at height h_F above the section,
+///     at angle alpha_Fen to the section; the bending moment is F_n cos(alpha_Fen) h_F;
+///   - rho_F is the radius of curvature of the tension fillet (the loaded flank's) at its 30-degree
+///     point, q_s = s_Fn / (2 rho_F), L = s_Fn / h_F, Y_S = (1.2 + 0.13 L) q_s^(1 / (1.21 + 2.3 / L));
+///   - Y_F = 6 (h_F / m) cos(alpha_Fen) / ((s_Fn / m)^2 cos(alpha_n)), alpha_n the loaded flank's
+///     rack pressure angle, F_t = F_n cos(alpha_n).
+/// For a symmetric tooth this is ISO's construction exactly (load at the tip: Y_Fa, Y_Sa). For an
+/// asymmetric tooth it is generalised: the section is the chord between the two (different)
+/// 30-degree points, no longer perpendicular to Y_L, heights and angles are measured against the
+/// chord and its mid-normal, and alpha_n, rho_F are the loaded side's. sigma_F0 = 6 F_n cos(alpha_Fen)
+/// h_F Y_S / (b s_Fn^2) holds for teeth from points too (Y_F and F_t then need the module: NaN).
+struct Iso6336_root_stress {
+  Vec2 tension_point, compression_point; ///< 30-degree points of the loaded and the other fillet (tooth frame)
+  Vec2 load_point, load_direction;       ///< on the loaded profile; unit, into the tooth
+  double s_Fn = 0, h_F = 0, alpha_Fen_deg = 0, rho_F = 0;
+  double L = 0, q_s = 0;
+  bool q_s_in_range = true;              ///< ISO's range of Y_S: 1 <= q_s < 8
+  double Y_F = pair_analysis_nan, Y_S = 0;
+  double normal_force = 0, tangential_force = pair_analysis_nan; ///< F_n (given) and F_t = F_n cos(alpha_n), N
+  double bending_moment = 0;             ///< F_n cos(alpha_Fen) h_F, N mm
+  double sigma_F0 = 0;                   ///< MPa
+};
+/// `t_on_profile`: parameter on the loaded flank's profile (right_profile for right_flank, as
+/// Contact_point::t1 / t2); `normal_force` N; `facewidth` mm. Throws Error naming what is wrong
+/// (a fillet without a concave 30-degree point, a load line parallel to the centreline).
+Iso6336_root_stress iso6336_root_stress(const Tooth& tooth, Flank loaded, double t_on_profile, double normal_force,
+                                        double facewidth);
+
 } // namespace gearquad
