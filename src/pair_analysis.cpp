@@ -152,7 +152,7 @@ struct Mesh_geometry {
     while (ia > 0 && valid_at(k1, phi, (ia - 1.0) / n)) --ia;
     while (ib < n && valid_at(k1, phi, (ib + 1.0) / n)) ++ib;
     auto refine_end = [&](double in, double out) {
-      for (int it = 0; it < 64; ++it) {
+      for (int it = 0; it < 56; ++it) {
         const double mid = 0.5 * (in + out);
         (valid_at(k1, phi, mid) ? in : out) = mid;
       }
@@ -171,7 +171,7 @@ struct Mesh_geometry {
       t1 = tb;
     } else {
       double lo = ta, hi = tb;
-      for (int it = 0; it < 80; ++it) {
+      for (int it = 0; it < 60; ++it) {
         const double mid = 0.5 * (lo + hi);
         (dgap(k1, k2, phi, mid) > 0.0 ? lo : hi) = mid;
       }
@@ -315,8 +315,11 @@ double pitch_rotation_or(const Tooth& g1, const Tooth& g2, double a, double fall
 
 struct Backlash { double angle = 0, lever = 0; };
 
-Backlash backlash_at(const Pair_views& v, double phi) {
-  const int cd = v.drive.find_partner_sum(phi), cc = v.coast.find_partner_sum(-phi);
+// `sums`: the meshing pairs' index sums (drive, coast) when known (they do not change with the
+// centre distance), else found here.
+Backlash backlash_at(const Pair_views& v, double phi, std::array<int, 2>* sums = nullptr, bool known = false) {
+  const int cd = known ? (*sums)[0] : v.drive.find_partner_sum(phi), cc = known ? (*sums)[1] : v.coast.find_partner_sum(-phi);
+  if (sums) *sums = {cd, cc};
   const double r2d = v.drive.binding(cd, phi);
   // Coast: the mirrored pair at -phi; its gear 2 rotation r' is -r in the real pair.
   double bestv = invalid;
@@ -326,6 +329,7 @@ Backlash backlash_at(const Pair_views& v, double phi) {
     const Touch t = v.coast.touch(j, cc - j, -phi);
     if (t.value > bestv) { bestv = t.value; bt = t; }
   }
+  if (r2d <= invalid || bestv <= invalid) throw Error("no flank pair meshes");
   const double r2c = -bestv;
   const double p2 = v.drive.p2;
   double d = std::fmod(r2c - r2d, p2);
@@ -546,7 +550,8 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
                 " to " + fmt(deg(D.contact_end_rotation1)) + " deg: give one of those as the position ([refinement] rotation)");
 
   // Backlash or interference.
-  const Backlash b = backlash_at(v, phi);
+  std::array<int, 2> sums{};
+  const Backlash b = backlash_at(v, phi, &sums);
   r.backlash_angle2 = b.angle;
   r.backlash_circumferential = b.angle * r.operating_pitch_radius2;
   r.backlash_normal = b.angle * b.lever;
@@ -561,7 +566,16 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
   {
     // Zero-backlash distance: only the bisection of the range (not the contact ratio limit).
     const double lo0 = tip_root_limit(g1, g2), hi0 = ra1 + ra2, span = hi0 - lo0;
-    auto j = [&](double aa) { try { return pair_backlash_normal(g1, g2, aa, phi); } catch (const Error&) { return pair_analysis_nan; } };
+    auto j = [&](double aa) {
+      try {
+        const Pair_views va(g1, g2, aa);
+        std::array<int, 2> s2 = sums;
+        const Backlash bb = backlash_at(va, pitch_rotation_or(g1, g2, aa, phi), &s2, true);
+        return bb.angle * bb.lever;
+      } catch (const Error&) {
+        return pair_analysis_nan;
+      }
+    };
     const double lo = lo0 + 1e-9 * span;
     r.zero_backlash_centre_distance = !(j(lo) < 0) ? lo0 : solve_increasing(j, lo, hi0 - 1e-9 * span, 0.0, 1e-10 * span);
   }
