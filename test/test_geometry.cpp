@@ -309,6 +309,9 @@ TEST_CASE("geometry: an asymmetric rack is rejected only when its tip land is tr
     for (int k = -1; k < 1; ++k)
       for (double u : {0.0, 0.5, 1.0})
         CHECK(norm(s.curve(k, Boundary_curve::right_rim_side).point(u) - s.curve(k + 1, Boundary_curve::left_rim_side).point(u)) < 1e-12);
+    const Section whole = make_section(t, p.teeth);
+    CHECK(norm(whole.curve(p.teeth - 1, Boundary_curve::right_rim_side).point(0.5) -
+               whole.curve(0, Boundary_curve::left_rim_side).point(0.5)) < 1e-12);
     // The mirrored rack [20, 35] gives the mirrored tooth.
     auto q = p;
     std::swap(q.flank[0], q.flank[1]);

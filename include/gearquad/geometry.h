@@ -5,7 +5,9 @@
 //   top_land       P1 -> P2 (tip circle arc, left to right)
 //   left_profile   P1 -> P3,  right_profile P2 -> P4   (involutes, tip towards root)
 //   left_fillet    P3 -> P5,  right_fillet  P4 -> P6   (trochoidal fillet, then root arc)
-//   left_rim_side  P5 -> P7,  right_rim_side P6 -> P8  (radial lines at -/+ pi/z)
+//   left_rim_side  P5 -> P7,  right_rim_side P6 -> P8  (radial lines at -/+ pi/z; for an
+//                  asymmetric rack whose tip land lies off the middle of the space, at the
+//                  land's nearer end, still one pitch apart, so both fillets end on the root circle)
 //   bottom_rim     P7 -> P8   (arc of the rim inner radius)
 #pragma once
 #include "gearquad/curve.h"
