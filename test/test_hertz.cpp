@@ -19,7 +19,7 @@ double b_equal_steel(double F, double R) { return std::sqrt(8.0 * F * R * (1 - 0
 
 } // namespace
 
-TEST_CASE("contact modulus, plane strain, equal and different materials", "[hertz]") {
+TEST_CASE("contact modulus in plane strain for equal and different materials", "[hertz]") {
   CHECK(contact_modulus(steel, steel) == Approx(210000.0 / (2 * 0.91)).epsilon(1e-14));
   const Elastic_material bronze{110000.0, 0.34};
   CHECK(contact_modulus(steel, bronze) == Approx(1.0 / (0.91 / 210000.0 + (1 - 0.34 * 0.34) / 110000.0)).epsilon(1e-14));
@@ -62,7 +62,7 @@ TEST_CASE("Hertz line contact: convex-concave and flat use the signed sum", "[he
   CHECK_THROWS_WITH(hertz_line_contact(-1.0, 0.2, 0.1, Es), Contains("load per unit length -1"));
 }
 
-TEST_CASE("signed curvature of arcs, lines and flanks, relative to the outward normal", "[hertz]") {
+TEST_CASE("signed curvature of arcs and lines and flanks relative to the outward normal", "[hertz]") {
   const double R = 10.0, w = 0.3;
   const Curve arc = Curve::arc_y({0, 0}, R, -w, w); // clockwise about the centre
   // Body inside the circle (on the right of a clockwise arc): convex.

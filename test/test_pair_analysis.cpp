@@ -106,7 +106,7 @@ TEST_CASE("pair analysis of the paper's pair at 60 mm", "[pair]") {
   CHECK(r.side[drive_side].contact_end_rotation1 > r.rotation1);
 }
 
-TEST_CASE("pair analysis: backlash at larger centre distances and from thinning, against the involute forms", "[pair]") {
+TEST_CASE("pair analysis: backlash at larger centre distances and from thinning against the involute forms", "[pair]") {
   const Pair p = paper();
   for (double a : {60.2, 60.5, 61.0}) {
     const Pair_analysis r = analyse_pair(p.g1, p.g2, a);
@@ -130,7 +130,7 @@ TEST_CASE("pair analysis: backlash at larger centre distances and from thinning,
   CHECK_THAT(r.zero_backlash_centre_distance, WithinAbs(a0, 1e-7));
 }
 
-TEST_CASE("pair analysis: interference is an error with the smallest centre distance, unless allowed", "[pair]") {
+TEST_CASE("pair analysis: interference is an error with the smallest centre distance unless allowed", "[pair]") {
   const Pair p = paper();
   const double jn = involute_backlash_t(p.g1, p.g2, 59.8) * 2 * p.g1.base_radius[1] / 59.8;
   CHECK_THAT(jn, WithinAbs(-0.13507, 1e-5));
@@ -173,7 +173,7 @@ TEST_CASE("pair analysis: centre distances that cannot work give the range that 
   CHECK_THAT(r.side[drive_side].contact_ratio, WithinAbs(involute_ratio_active(p.g1, p.g2, 62.0, 1), 1e-7));
 }
 
-TEST_CASE("pair analysis: an undercut pinion with contact ratio below 1 is a warning; a position without contact an error", "[pair]") {
+TEST_CASE("pair analysis: an undercut pinion with contact ratio below 1 is a warning and a position without contact an error", "[pair]") {
   const Pair p = job_pair(std::string(GEARQUAD_DATA_DIR) + "/pairs/undercut_pinion.toml");
   REQUIRE(p.g1.undercut[right_flank]);
   const Pair_analysis r = analyse_pair(p.g1, p.g2, p.a);
@@ -253,7 +253,7 @@ TEST_CASE("pair analysis of the spread in data/pairs against the involute closed
   }
 }
 
-TEST_CASE("pair analysis of teeth from points: numeric contact ratio, no closed forms", "[pair]") {
+TEST_CASE("pair analysis of teeth from points: numeric contact ratio and no closed forms", "[pair]") {
   Profile_tooth_params pp;
   pp.teeth = 30;
   const Tooth u = make_profile_tooth(read_profile_csv(std::string(GEARQUAD_DATA_DIR) + "/unusual_profile.csv"), pp);
@@ -369,7 +369,7 @@ TEST_CASE("ISO 6336-3 method B on the paper's pair: load at the outer point of s
   CHECK(q.sigma_F0 < s.sigma_F0);
 }
 
-TEST_CASE("ISO 6336-3 root stress, generalised to asymmetric teeth and checked for errors", "[pair][iso]") {
+TEST_CASE("ISO 6336-3 root stress generalised to asymmetric teeth and checked for errors", "[pair][iso]") {
   auto p = gq_test::paper_gear();
   p.flank[0] = {35.0, 0.15};
   p.flank[1] = {20.0, 0.15};
