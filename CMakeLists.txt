@@ -43,6 +43,7 @@ add_library(gearquad
   src/refinement/transitions.cpp
   src/refinement/assembly.cpp
   src/contact.cpp
+  src/hertz.cpp src/pair_analysis.cpp
   src/auto_areas.cpp
   src/pipeline.cpp
   src/quality.cpp
