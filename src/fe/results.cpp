@@ -5,6 +5,7 @@
 #include "gearquad/error.h"
 #include "gearquad/writers.h"
 #include "gearquad/calculix.h"
+#include "gearquad/hertz.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,35 +16,30 @@
 
 namespace gearquad {
 namespace {
-
 constexpr double pi = 3.14159265358979323846;
-
-double curvature_radius(const Curve& c, double t) {
-  const double dt = 1e-5;
-  const double t0 = std::max(0.0, t - dt), t1 = std::min(1.0, t + dt);
-  const Vec2 a = c.tangent(t0), b = c.tangent(t1);
-  const double dtheta = std::atan2(cross(a, b), dot(a, b));
-  return std::abs((t1 - t0) * c.length() / dtheta);
-}
-
 } // namespace
 
 Hertz_result hertz_line_contact(const Fe_model& m) {
   const Contact_point& cp = m.contact.contacts.front();
   Hertz_result h;
-  const Curve& f1 = m.body[0].section.tooth.curve(Boundary_curve::right_profile);
-  const Curve& f2 = m.body[1].section.tooth.curve(Boundary_curve::right_profile);
-  h.radius1 = curvature_radius(f1, cp.t1);
-  h.radius2 = curvature_radius(f2, cp.t2);
-  h.effective_radius = h.radius1 * h.radius2 / (h.radius1 + h.radius2);
-  const int z1 = m.body[0].section.tooth.teeth;
-  const Vec2 n = rotate(f1.left_normal(cp.t1), m.contact.rotation1 - cp.tooth1 * 2 * pi / z1);
+  const Tooth& t1 = m.body[0].section.tooth;
+  const Tooth& t2 = m.body[1].section.tooth;
+  // Signed curvatures (convex > 0, concave < 0): a convex-concave contact is not convex-convex.
+  const double k1 = flank_signed_curvature(t1, Boundary_curve::right_profile, cp.t1);
+  const double k2 = flank_signed_curvature(t2, Boundary_curve::right_profile, cp.t2);
+  h.radius1 = signed_curvature_radius(k1);
+  h.radius2 = signed_curvature_radius(k2);
+  const Vec2 n = rotate(t1.curve(Boundary_curve::right_profile).left_normal(cp.t1),
+                        m.contact.rotation1 - cp.tooth1 * 2 * pi / t1.teeth);
   const double lever = std::abs(cross(cp.world - m.body[0].pose.centre, n));
   h.normal_load = m.force_load ? norm(m.force) : m.torque / lever;
   h.load_per_length = h.normal_load / m.facewidth;
-  h.e_star = m.youngs_modulus / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
-  h.half_width = std::sqrt(4.0 * h.load_per_length * h.effective_radius / (pi * h.e_star));
-  h.p_max = 2.0 * h.load_per_length / (pi * h.half_width);
+  const Elastic_material mat{m.youngs_modulus, m.poisson_ratio};
+  const Hertz_line hl = hertz_line_contact(h.load_per_length, k1, k2, contact_modulus(mat, mat));
+  h.effective_radius = hl.effective_radius;
+  h.e_star = hl.e_star;
+  h.half_width = hl.half_width;
+  h.p_max = hl.p_max;
   return h;
 }
 
