@@ -83,7 +83,8 @@ endif()
 
 if(GEARQUAD_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
-  add_executable(gearquad_cli tools/gearquad.cpp tools/sweep.cpp)
+  add_executable(gearquad_cli tools/gearquad.cpp tools/cmd_mesh.cpp tools/cmd_model.cpp tools/cmd_quality.cpp
+                            tools/report_json.cpp tools/sweep.cpp)
   set_target_properties(gearquad_cli PROPERTIES OUTPUT_NAME gearquad)
   target_link_libraries(gearquad_cli PRIVATE gearquad CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(gearquad_cli PRIVATE -Wall -Wextra)

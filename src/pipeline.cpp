@@ -1,6 +1,7 @@
 #include "gearquad/pipeline.h"
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
+#include "gearquad/pair_analysis.h"
 
 #include <algorithm>
 
@@ -65,7 +66,14 @@ Fe_model make_pair_model(const Job& job, const Model_options& o) {
     throw Error("job keys 'material.youngs_modulus' and 'material.poisson_ratio' must describe an elastic solid");
   if (o.method != "proposed" && o.method != "argyris") throw Error("method '" + o.method + "': use proposed or argyris");
   const std::array<Tooth, 2> teeth{make_tooth(job, 1), make_tooth(job, 2)};
-  const auto contact = job_contact(job, teeth[0], teeth[1]);
+  // The pair checks first (interference, no contact, unreachable centre distance are errors with
+  // the range that works); their contact analysis is the model's.
+  Pair_analysis_options po;
+  po.at_pitch_point = job.refinement.at_pitch_point;
+  po.rotation1 = job.refinement.rotation_deg * pi / 180.0;
+  const Pair_analysis pair = analyse_pair(teeth[0], teeth[1], job.centre_distance, po);
+  std::optional<Contact_result> contact = Contact_result{pair.rotation1, pair.rotation2, {}};
+  for (const Pair_contact& pc : pair.contacts) contact->contacts.push_back(pc.point);
   if (contact->contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
   // The model's own contact refinement goes on top of the job's areas.
   Job mj = job;
@@ -100,7 +108,9 @@ Fe_model make_pair_model(const Job& job, const Model_options& o) {
   data.youngs_modulus = job.youngs_modulus;
   data.poisson_ratio = job.poisson_ratio;
   data.facewidth = job.gears[0].facewidth;
-  return make_pair_model(std::move(gears[0]), std::move(gears[1]), *contact, data, o);
+  Fe_model m = make_pair_model(std::move(gears[0]), std::move(gears[1]), *contact, data, o);
+  m.pair = pair;
+  return m;
 }
 
 } // namespace gearquad

@@ -24,9 +24,11 @@
 #pragma once
 #include "gearquad/contact.h"
 #include "gearquad/mesh.h"
+#include "gearquad/pair_analysis.h"
 #include "gearquad/section.h"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,7 @@ struct Fe_model {
   Vec2 force;
   Model_options options;
   double overlap_angle = 0;        ///< rad, gear 2 turned into gear 1
+  std::optional<Pair_analysis> pair; ///< the pair analysis at the position, when the caller made one
 };
 
 /// Builds the model of a pair from both gears' meshes and the contact analysis at the position

@@ -1,0 +1,266 @@
+// gearquad geometry and mesh: one gear of a job through the pipeline, and its outputs.
+// The gearquad command-line program.
+#include "cli_common.h"
+#include "report_json.h"
+#include "huge_pages.h"
+#include "progress.h"
+
+#include "gearquad/argyris.h"
+#include "gearquad/error.h"
+#include "gearquad/fe_model.h"
+#include "gearquad/fe_results.h"
+#include "gearquad/mesh_readers.h"
+#include "gearquad/quality.h"
+#include "gearquad/mesh_checks.h"
+#include "gearquad/mesh_writers.h"
+#include "gearquad/section.h"
+#include "gearquad/writers.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+namespace gearquad::cli {
+
+std::string out_path(const std::string& dir, const char* name) { return (std::filesystem::path(dir) / name).string(); }
+
+void make_dir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error("cannot create the output directory '" + dir + "': " + ec.message());
+}
+
+int cmd_geometry(const std::string& job_path, const std::string& dir, const Overrides& o, int samples) {
+  const Job job = read_job(job_path);
+  const Tooth tooth = make_tooth(job, o.gear);
+  const Section s = make_section(tooth, o.teeth > 0 ? o.teeth : job.section_teeth);
+  if (samples < 1) throw Error("--samples must be at least 1");
+  // Build every output before writing any.
+  std::vector<std::pair<std::string, std::string>> files = {
+      {out_path(dir, "boundary.csv"), boundary_csv(s, samples)},
+      {out_path(dir, "points.csv"), points_csv(s)},
+      {out_path(dir, "section.svg"), section_svg(s)}};
+  make_dir(dir);
+  write_files_atomic(files);
+  std::cout << "gearquad geometry: gear " << o.gear << ", " << s.size() << " teeth; r_tip " << tooth.tip_radius
+            << " mm, r_root " << tooth.root_radius << " mm, rim " << tooth.rim_radius << " mm"
+            << (tooth.undercut[0] || tooth.undercut[1] ? ", undercut" : "") << "; wrote " << dir << "/{boundary.csv,points.csv,section.svg}\n";
+  return 0;
+}
+
+namespace {
+constexpr std::size_t svg_max_elements = 50000;
+
+std::string megabytes(std::uint64_t bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f MB", static_cast<double>(bytes) / 1e6);
+  return b;
+}
+
+} // namespace
+
+Output_options output_options(const std::string& formats, bool formats_given, bool ascii, bool compress,
+                              const std::string& window) {
+  Output_options oo;
+  oo.formats_given = formats_given;
+  oo.ascii = ascii;
+  oo.compress = compress;
+  if (ascii && compress) throw Error("--compress applies to the binary .vtu: drop --ascii or --compress");
+  if (compress && !zlib_available())
+    throw Error("--compress needs zlib: this gearquad was built without it (install zlib1g-dev and rebuild)");
+  oo.vtu = oo.msh = oo.svg = false;
+  std::size_t p = 0;
+  for (;;) {
+    const auto e = formats.find(',', p);
+    const std::string f = formats.substr(p, e == std::string::npos ? std::string::npos : e - p);
+    if (f == "vtu") oo.vtu = true;
+    else if (f == "msh") oo.msh = true;
+    else if (f == "svg") oo.svg = true;
+    else if (f == "inp") throw Error("--formats " + formats + ": 'inp' is the FE model of the pair: use `gearquad model`");
+    else throw Error("--formats " + formats + ": unknown format '" + f + "'; use a comma-separated list of vtu, msh, svg");
+    if (e == std::string::npos) break;
+    p = e + 1;
+  }
+  if (!window.empty()) {
+    std::array<double, 4> w{};
+    std::size_t q = 0;
+    int k = 0;
+    try {
+      for (; k < 4; ++k) {
+        std::size_t used = 0;
+        w[k] = std::stod(window.substr(q), &used);
+        q += used;
+        if (k < 3) {
+          if (q >= window.size() || window[q] != ',') throw std::invalid_argument("comma");
+          ++q;
+        }
+      }
+      if (q != window.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw Error("--window " + window + ": give four numbers x0,y0,x1,y1 (mm, the mesh's frame)");
+    }
+    if (!(w[2] > w[0]) || !(w[3] > w[1])) throw Error("--window " + window + ": needs x1 > x0 and y1 > y0");
+    oo.window = w;
+    oo.svg = true;
+  }
+  return oo;
+}
+
+int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, bool nodes, const std::string& colour,
+             bool no_refine, bool no_smooth, const std::string& method, const std::string& compare,
+             const Output_options& oo, bool quiet) {
+  Progress P("mesh", quiet);
+  nlohmann::ordered_json timing;
+  auto t = P.begin("reading the job");
+  const Job job = read_job(job_path);
+  timing["job"] = P.done(t, "job read");
+  if (method != "proposed" && method != "argyris") throw Error("--method " + method + ": use proposed or argyris");
+  if (!compare.empty() && compare != "argyris") throw Error("--compare " + compare + ": the comparison mesher is argyris");
+  o.refine = !no_refine;
+  o.smooth = !no_smooth;
+  t = P.begin("meshing (base mesh, refinement, smoothing, quality)");
+  Mesh_run run = run_mesh(job, o);
+  const double pipeline = P.done(t, "pipeline", std::to_string(run.mesh().number_of_faces()) + " elements");
+  {
+    const Base_mesh_report& br = run.base.report;
+    P.line("  base mesh", br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing,
+           std::to_string(br.elements) + " elements");
+    if (run.refined) P.line("  refinement", run.refined->report.seconds, std::to_string(run.refined->mesh.number_of_faces()) + " elements");
+    if (run.smoothing) P.line("  smoothing", run.smoothing->seconds, std::to_string(run.smoothing->sweeps_done) + " sweeps");
+  }
+  const bool use_argyris = method == "argyris";
+  const bool want_comparison = compare == "argyris";
+  // The Argyris mesh of the same section with about as many elements as the proposed one,
+  // built only when it is the output or the comparison was asked for.
+  std::optional<Mesh> argyris;
+  std::optional<Quality_summary> argyris_quality;
+  if (use_argyris || want_comparison) {
+    t = P.begin("Argyris mesh");
+    Argyris_options ao;
+    ao.elements_per_tooth = std::max<std::size_t>(8, run.mesh().number_of_faces() / run.base.section.size());
+    argyris = argyris_mesh(run.base.section, ao);
+    argyris_quality = compute_quality(*argyris);
+    timing["argyris"] = P.done(t, "Argyris mesh", std::to_string(argyris->number_of_faces()) + " elements");
+  }
+  const Mesh& mesh = use_argyris ? *argyris : run.mesh();
+  const Quality_summary& quality = use_argyris ? *argyris_quality : run.quality;
+  t = P.begin("checking the mesh");
+  const Validity v = check_mesh(mesh);
+  timing["validity"] = P.done(t, "validity checked");
+  if (v.inverted || !v.conformal) throw Error("the mesh is invalid: " + v.problem);
+  Svg_options so;
+  so.draw_nodes = nodes;
+  so.window = oo.window;
+  if (colour == "auto") so.colouring = use_argyris ? Svg_colouring::quality : run.refined ? Svg_colouring::level : Svg_colouring::patch;
+  else if (colour == "patch") so.colouring = Svg_colouring::patch;
+  else if (colour == "level") so.colouring = Svg_colouring::level;
+  else if (colour == "quality") so.colouring = Svg_colouring::quality;
+  else throw Error("--colour " + colour + ": use auto, patch, level or quality");
+  const Base_mesh& bm = run.base;
+  nlohmann::ordered_json r;
+  r["job"] = job_path;
+  r["gear"] = o.gear;
+  r["method"] = method;
+  r["teeth"] = bm.section.size();
+  std::size_t nb = 0;
+  for (Edge_index e : mesh.edges()) nb += mesh.is_border(e);
+  r["mesh"] = {{"nodes", mesh.number_of_vertices()}, {"elements", mesh.number_of_faces()}, {"boundary_edges", nb}};
+  r["base_mesh"] = {{"nodes", bm.report.nodes}, {"elements", bm.report.elements}, {"boundary_edges", bm.report.boundary_edges}};
+  nlohmann::ordered_json div;
+  for (int c = 1; c <= 23; ++c) div["n" + std::to_string(c)] = bm.report.divisions[c];
+  r["divisions"] = div;
+  const bool explicit_div = job.seeding.explicit_divisions && o.nseg == 0;
+  r["seeding"] = explicit_div ? "explicit" : "automatic";
+  if (!explicit_div) r["nseg"] = o.nseg > 0 ? o.nseg : job.seeding.nseg;
+  r["validity"] = {{"conformal", v.conformal}, {"inverted", v.inverted}, {"hanging_nodes", v.hanging_nodes},
+                   {"boundary_loops", v.boundary_loops}, {"euler_characteristic", v.euler_characteristic}};
+  r["quality"] = quality_json(quality);
+  nlohmann::ordered_json pts;
+  for (int i = 1; i <= 16; ++i) pts[point_name(i)] = {bm.decomposition.points[i].x, bm.decomposition.points[i].y};
+  r["decomposition"] = {{"points", pts}, {"d_A", bm.decomposition.d_A}, {"q13_guarded", bm.decomposition.q13_guarded}};
+  if (run.contact) r["contact"] = contact_json(*run.contact);
+  if (use_argyris) r["refinement"] = "none (the Argyris mesh cannot be refined locally)";
+  else if (run.refined) r["refinement"] = refinement_json(run);
+  else r["refinement"] = no_refine ? "off (--no-refine)" : "no areas in the job";
+  if (use_argyris) r["smoothing"] = "none";
+  else if (run.smoothing)
+    r["smoothing"] = {{"sweeps", run.smoothing->sweeps_done}, {"oddy_avg_by_sweep", run.smoothing->oddy_avg},
+                      {"oddy_max_by_sweep", run.smoothing->oddy_max}, {"free_nodes", run.smoothing->free_nodes},
+                      {"sliding_nodes", run.smoothing->sliding_nodes}, {"seconds", run.smoothing->seconds}};
+  else r["smoothing"] = no_smooth ? "off (--no-smooth)" : "no [smoothing] in the job";
+  // The paper's comparison (§5): Argyris f_O over ours, at about the same number of elements.
+  if (want_comparison)
+    r["comparison"] = {{"argyris", {{"elements", argyris->number_of_faces()}, {"nodes", argyris->number_of_vertices()},
+                                    {"oddy_avg", argyris_quality->oddy_avg}, {"oddy_max", argyris_quality->oddy_max}}},
+                       {"proposed", {{"elements", run.mesh().number_of_faces()}, {"oddy_avg", run.quality.oddy_avg},
+                                     {"oddy_max", run.quality.oddy_max}}},
+                       {"oddy_max_ratio", argyris_quality->oddy_max / run.quality.oddy_max},
+                       {"oddy_avg_ratio", argyris_quality->oddy_avg / run.quality.oddy_avg}};
+  // Every output streamed into its temporary file; all moved into place at the end.
+  bool svg = oo.svg;
+  if (svg) {
+    const std::size_t n = svg_element_count(mesh, so);
+    if (n > svg_max_elements && !oo.formats_given) {
+      svg = false;
+      P.note("mesh.svg not written: " + std::to_string(n) + " elements" + (so.window ? " in the window" : "") +
+             " (more than " + std::to_string(svg_max_elements) +
+             " make a picture no viewer shows usefully); draw a part with --window x0,y0,x1,y1, or ask for the "
+             "whole picture with --formats including svg");
+    }
+  }
+  make_dir(dir);
+  Output_files out;
+  nlohmann::ordered_json files;
+  std::vector<std::string> written;
+  auto write = [&](const std::string& name, const std::string& key, const std::string& format, auto&& fn) {
+    const auto tw = P.begin("writing " + name);
+    Sink& s = out.open(out_path(dir, name.c_str()));
+    fn(s);
+    const std::uint64_t bytes = s.position();
+    timing[key] = P.done(tw, "wrote " + name, megabytes(bytes) + ", " + format);
+    files[name] = {{"format", format}, {"bytes", bytes}};
+    written.push_back(name);
+  };
+  const Vtu_encoding enc = oo.vtu_encoding();
+  if (oo.vtu)
+    write("mesh.vtu", "write_vtu",
+          enc == Vtu_encoding::ascii ? "VTK XML ASCII" : enc == Vtu_encoding::zlib ? "VTK XML appended, zlib" : "VTK XML appended, raw",
+          [&](Sink& s) { write_vtu(s, mesh, enc); });
+  if (oo.msh)
+    write("mesh.msh", "write_msh", oo.ascii ? "Gmsh 4.1 ASCII" : "Gmsh 4.1 binary", [&](Sink& s) { write_msh(s, mesh, !oo.ascii); });
+  if (svg) write("mesh.svg", "write_svg", "SVG", [&](Sink& s) { write_svg(s, mesh, so); });
+  const Base_mesh_report& br = bm.report;
+  const double in_pipeline = br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing +
+                             (run.refined ? run.refined->report.seconds : 0.0) + (run.smoothing ? run.smoothing->seconds : 0.0);
+  nlohmann::ordered_json ts = {{"decomposition", br.seconds_decomposition}, {"seeding", br.seconds_seeding},
+                               {"meshing", br.seconds_meshing},
+                               {"refinement", run.refined ? run.refined->report.seconds : 0.0},
+                               {"smoothing", run.smoothing ? run.smoothing->seconds : 0.0},
+                               {"contact_areas_quality", std::max(0.0, pipeline - in_pipeline)}};
+  for (auto& kv : timing.items()) ts[kv.key()] = kv.value();
+  ts["total"] = P.elapsed();
+  r["timing_s"] = ts;
+  r["files"] = files;
+  write("report.json", "report", "JSON", [&](Sink& s) { s.write(r.dump(2) + "\n"); });
+  t = P.begin("moving the files into place");
+  out.commit();
+  P.done(t, "files in place");
+  P.finish(std::to_string(mesh.number_of_faces()) + " elements");
+  std::cout << "gearquad mesh: gear " << o.gear << ", " << bm.section.size() << " teeth: " << mesh.number_of_faces()
+            << " elements, " << mesh.number_of_vertices() << " nodes";
+  if (use_argyris) std::cout << " (Argyris)";
+  else if (run.refined) std::cout << " (base " << bm.report.elements << " elements, refined in " << run.areas.size() << " areas)";
+  std::cout << "; f_O avg " << quality.oddy_avg << ", max " << quality.oddy_max;
+  std::cout << "; wrote " << dir << "/{";
+  for (std::size_t i = 0; i < written.size(); ++i) std::cout << (i ? "," : "") << written[i];
+  std::cout << "}\n";
+  return 0;
+}
+
+} // namespace gearquad::cli
