@@ -1,7 +1,7 @@
 // gearquad, stage 6b: refinement areas from a table like the paper's Table 3 (§3.4, Fig. 9).
 #pragma once
 #include "gearquad/contact.h"
-#include "gearquad/refinement.h"
+#include "gearquad/refinement_area.h"
 #include "gearquad/section.h"
 
 #include <string>

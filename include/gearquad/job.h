@@ -3,7 +3,7 @@
 #include "gearquad/auto_areas.h"
 #include "gearquad/geometry.h"
 #include "gearquad/seeds.h"
-#include "gearquad/smoothing.h"
+#include "gearquad/smoothing_options.h"
 
 #include <string>
 #include <vector>

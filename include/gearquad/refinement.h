@@ -21,6 +21,7 @@
 // smoothed mesh's nodes no longer follow.
 #pragma once
 #include "gearquad/base_mesh.h"
+#include "gearquad/refinement_area.h"
 
 #include <CGAL/Polygon_2.h>
 
@@ -30,15 +31,6 @@
 
 namespace gearquad {
 
-/// A refinement area: a circle or a closed polygon (gear frame, mm) with a level.
-struct Refinement_area {
-  enum class Kind { circle, polygon } kind = Kind::circle;
-  Vec2 centre;                 ///< circle
-  double radius = 0.0;         ///< circle
-  std::vector<Vec2> polygon;   ///< polygon, either orientation, simple
-  int level = 1;
-  std::string name;            ///< for reports ("RA1")
-};
 
 /// A circle area from CGAL types (the radius is the square root of the squared radius).
 Refinement_area circle_area(const Kernel::Circle_2& circle, int level, std::string name = "");

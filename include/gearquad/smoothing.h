@@ -8,21 +8,11 @@
 #pragma once
 #include "gearquad/base_mesh.h"
 #include "gearquad/section.h"
+#include "gearquad/smoothing_options.h"
 
 #include <vector>
 
 namespace gearquad {
-
-enum class Boundary_motion {
-  fixed, ///< boundary nodes stay bit-identical
-  slide  ///< nodes inside a boundary curve move along it (exactly on it, by its parameter t)
-};
-
-struct Smoothing_options {
-  int sweeps = 10;                 ///< Gauss-Seidel sweeps (the paper uses 10)
-  double tolerance = 1e-9;         ///< stop when no node moved more than this fraction of its element size
-  Boundary_motion boundary = Boundary_motion::fixed;
-};
 
 struct Smoothing_report {
   int sweeps_done = 0;

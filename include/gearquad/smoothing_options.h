@@ -1,0 +1,18 @@
+// gearquad: the options of the smoothing (smoothing.h), apart from the mesh types so that the
+// job can hold them without including CGAL's Surface_mesh.
+#pragma once
+
+namespace gearquad {
+
+enum class Boundary_motion {
+  fixed, ///< boundary nodes stay bit-identical
+  slide  ///< nodes inside a boundary curve move along it (exactly on it, by its parameter t)
+};
+
+struct Smoothing_options {
+  int sweeps = 10;                 ///< Gauss-Seidel sweeps (the paper uses 10)
+  double tolerance = 1e-9;         ///< stop when no node moved more than this fraction of its element size
+  Boundary_motion boundary = Boundary_motion::fixed;
+};
+
+} // namespace gearquad
