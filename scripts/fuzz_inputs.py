@@ -137,9 +137,17 @@ class Mutator:
             return t[:p] + junk + t[p:], f"toml_bytes at {p}"
         elif kind == "deep":
             d = self.r.choice([10, 63, 64, 65, 200, 5000, 100000])
-            o, c = self.r.choice([("[", "]"), ("{ a = ", "}")])
-            lines.insert(k, "deep = " + o * d + "1" + c * d)
-            return "\n".join(lines), f"toml_deep {d} {o.strip()}"
+            form = self.r.choice(["[", "{", "dotted", "header", "inline"])
+            if form in ("[", "{"):
+                o, c = ("[", "]") if form == "[" else ("{ a = ", "}")
+                lines.insert(k, "deep = " + o * d + "1" + c * d)
+            elif form == "dotted":
+                lines.insert(k, "a." * d + "b = 1")
+            elif form == "header":
+                lines.insert(k, "[" + "a." * d + "b]")
+            else:
+                lines.insert(k, "x = { " + "a." * d + "b = 1 }")
+            return "\n".join(lines), f"toml_deep {d} {form}"
         elif kind == "type":
             spots = [(i, l) for i, l in enumerate(lines) if "=" in l and not l.lstrip().startswith(("#", "["))]
             if spots:

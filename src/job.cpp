@@ -30,15 +30,25 @@ void check_keys(const toml::value& t, const std::string& where, const std::set<s
 constexpr std::size_t max_job_bytes = std::size_t(16) << 20;
 constexpr int max_toml_nesting = 64;
 
-// The 1-based line where arrays and inline tables (brackets and braces outside strings and
-// comments) first nest deeper than `limit`, or 0. Table headers count as brackets too, which
-// adds at most 2. Unbalanced text is left to the parser's own message.
-int toml_nesting_beyond(const std::string& s, int limit) {
-  int depth = 0, line = 1;
+// Where a TOML text nests deeper than `limit`: the 1-based line and what nests (0 and nullptr
+// when it does not). toml11's parser recurses once per nested array or inline table and once
+// per part of a dotted key, so deep nesting overflows its stack (a crash) and long dotted
+// keys take minutes; both are found here, outside strings and comments: brackets and braces
+// (table headers count too, at most 2), and the dots of one key (a.b.c, in a key/value line, a
+// table header or an inline table). Malformed text is left to the parser's own message.
+struct Too_deep { int line = 0; const char* what = nullptr; };
+Too_deep toml_too_deep(const std::string& s, int limit) {
+  int depth = 0, line = 1, dots = 0;
+  bool in_key = true;            // reading a key: at the start of a line, in a header, after '{' or ','
+  std::vector<char> open;        // '[' or '{' of the values being read
   const std::size_t n = s.size();
   for (std::size_t i = 0; i < n; ++i) {
     const char c = s[i];
-    if (c == '\n') { ++line; continue; }
+    if (c == '\n') {
+      ++line;
+      if (open.empty()) { in_key = true; dots = 0; }
+      continue;
+    }
     if (c == '#') { // comment to the end of the line
       while (i + 1 < n && s[i + 1] != '\n') ++i;
       continue;
@@ -61,12 +71,23 @@ int toml_nesting_beyond(const std::string& s, int limit) {
       continue;
     }
     if (c == '[' || c == '{') {
-      if (++depth > limit) return line;
+      if (++depth > limit) return {line, "arrays and inline tables"};
+      if (in_key && c == '[' && open.empty()) continue; // a table header: its key follows
+      open.push_back(c);
+      if (c == '{') { in_key = true; dots = 0; }
     } else if (c == ']' || c == '}') {
       if (depth > 0) --depth;
+      if (!open.empty()) open.pop_back();
+    } else if (c == '=' && in_key) {
+      in_key = false;
+    } else if (c == ',' && !open.empty() && open.back() == '{') {
+      in_key = true;
+      dots = 0;
+    } else if (c == '.' && in_key) {
+      if (++dots >= limit) return {line, "the parts of a dotted key"};
     }
   }
-  return 0;
+  return {};
 }
 
 const toml::value* find_key(const toml::value& t, const std::string& key) {
@@ -409,11 +430,11 @@ Job read_job(const std::string& path) {
                     " MiB; a job file holds a few tables of numbers");
     }
   }
-  // toml11's parser recurses once per nested array or inline table: deep nesting overflows the
-  // stack (a crash), so it is refused before parsing.
-  if (const auto deep = toml_nesting_beyond(text, max_toml_nesting); deep > 0)
-    throw Error("job file '" + path + "':" + std::to_string(deep) + ": arrays and inline tables nest deeper than " +
-                std::to_string(max_toml_nesting) + " levels; a job needs at most 3 (polygon = [[x, y], ...])");
+  // Deep nesting crashes toml11's recursive parser: refused before parsing.
+  if (const Too_deep deep = toml_too_deep(text, max_toml_nesting); deep.line > 0)
+    throw Error("job file '" + path + "':" + std::to_string(deep.line) + ": " + deep.what + " nest deeper than " +
+                std::to_string(max_toml_nesting) + " levels; a job needs at most 3 (polygon = [[x, y], ...], "
+                "refinement.area)");
   toml::value root;
   try {
     std::istringstream is(text);

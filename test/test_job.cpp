@@ -174,6 +174,20 @@ TEST_CASE("job: deep nesting, directories and huge files are refused before pars
                                     "\"\nradius = 1\nlevel = 2 # " + many + "\n").empty());
   CHECK(job_error("nest_ok", "[gear1]\nmodule = 2\nteeth = 30\n[[refinement.area]]\nbase = 'polygon'\nlevel = 2\n"
                              "polygon = [[0, 0], [1, 0], [0, 1]]\n").empty());
+  // Dotted keys: toml11 recursed per part (SIGSEGV at 10^5 parts) or took minutes (headers).
+  std::string dots;
+  for (int i = 0; i < 100000; ++i) dots += "a.";
+  CHECK_THAT(job_error("dotted", "[gear1]\nmodule = 2\n" + dots + "b = 1\n"),
+             Catch::Contains("job.toml':3: the parts of a dotted key nest deeper than 64"));
+  CHECK_THAT(job_error("dotted_header", "[gear1]\nmodule = 2\n[" + dots + "b]\nx = 1\n"), Catch::Contains("dotted key"));
+  CHECK_THAT(job_error("dotted_inline", "[gear1]\nmodule = 2\nx = { y = 1, " + dots + "b = 1 }\n"), Catch::Contains("dotted key"));
+  CHECK_THAT(job_error("dotted_ok", "gear1.module = 2\ngear1.teeth = 30\nsection.teeth = 3\n"), !Catch::Contains("dotted"));
+  CHECK(read_job(write_job("dotted_ok2", "gear1.module = 2\ngear1.teeth = 30\nsection.teeth = 3\n")).section_teeth == 3);
+  // Many numbers with decimal points in values (one line and across lines) are not keys.
+  std::string poly = "[gear1]\nmodule = 2\nteeth = 30\n[[refinement.area]]\nbase = 'polygon'\nlevel = 1\npolygon = [";
+  for (int i = 0; i < 200; ++i) poly += "[" + std::to_string(0.001 * i) + ", 29.5],\n";
+  poly += "[0.5, 30.5]]\n";
+  CHECK_THAT(job_error("many_floats", poly), !Catch::Contains("nest"));
   const std::string dir = gq_test::temp_dir("job_dir");
   CHECK_THROWS_WITH(read_job(dir), Catch::Contains("is a directory"));
   const std::string big = write_job("huge", "[gear1]\nmodule = 2\nteeth = 30\n# " + std::string(17 << 20, 'x') + "\n");
