@@ -29,18 +29,21 @@ void check_keys(const toml::value& t, const std::string& where, const std::set<s
 
 constexpr std::size_t max_job_bytes = std::size_t(16) << 20;
 constexpr int max_toml_nesting = 64;
+constexpr std::size_t max_toml_elements = 4096; // per array or inline table: toml11 reads them in quadratic time
 
-// Where a TOML text nests deeper than `limit`: the 1-based line and what nests (0 and nullptr
-// when it does not). toml11's parser recurses once per nested array or inline table and once
+// Where a TOML text nests deeper than `limit` or holds an array or inline table of more than
+// `max_elements`: the 1-based line and what (0 and nullptr when it does not). toml11 takes
+// quadratic time in the elements (10^5 integers in one array: half a minute). toml11's parser recurses once per nested array or inline table and once
 // per part of a dotted key, so deep nesting overflows its stack (a crash) and long dotted
 // keys take minutes; both are found here, outside strings and comments: brackets and braces
 // (table headers count too, at most 2), and the dots of one key (a.b.c, in a key/value line, a
 // table header or an inline table). Malformed text is left to the parser's own message.
 struct Too_deep { int line = 0; const char* what = nullptr; };
-Too_deep toml_too_deep(const std::string& s, int limit) {
+Too_deep toml_too_deep(const std::string& s, int limit, std::size_t max_elements) {
   int depth = 0, line = 1, dots = 0;
   bool in_key = true;            // reading a key: at the start of a line, in a header, after '{' or ','
   std::vector<char> open;        // '[' or '{' of the values being read
+  std::vector<std::size_t> commas; // beside open: the separators read so far
   const std::size_t n = s.size();
   for (std::size_t i = 0; i < n; ++i) {
     const char c = s[i];
@@ -74,15 +77,16 @@ Too_deep toml_too_deep(const std::string& s, int limit) {
       if (++depth > limit) return {line, "arrays and inline tables"};
       if (in_key && c == '[' && open.empty()) continue; // a table header: its key follows
       open.push_back(c);
+      commas.push_back(0);
       if (c == '{') { in_key = true; dots = 0; }
     } else if (c == ']' || c == '}') {
       if (depth > 0) --depth;
-      if (!open.empty()) open.pop_back();
+      if (!open.empty()) { open.pop_back(); commas.pop_back(); }
     } else if (c == '=' && in_key) {
       in_key = false;
-    } else if (c == ',' && !open.empty() && open.back() == '{') {
-      in_key = true;
-      dots = 0;
+    } else if (c == ',' && !open.empty()) {
+      if (++commas.back() >= max_elements) return {line, "the elements of one array or inline table"};
+      if (open.back() == '{') { in_key = true; dots = 0; }
     } else if (c == '.' && in_key) {
       if (++dots >= limit) return {line, "the parts of a dotted key"};
     }
@@ -191,6 +195,7 @@ constexpr long long max_teeth = 100000;
 constexpr long long max_count = 100000;             // nseg, divisions (the seeding refuses meshes too large for memory)
 constexpr int max_area_level = 10;                  // each level halves the element size: 1/1024 of the base element
 constexpr int max_sweeps = 10000;
+constexpr std::size_t max_polygon_points = 4096;
 const std::string level_why = "each level halves the element size (level 10: 1/1024 of the base element); "
                               "for finer elements raise mesh.nseg";
 
@@ -315,6 +320,10 @@ void read_refinement(const toml::value& r, Refinement_spec& o) {
     if (const auto* c = find_key(a, "centre")) s.centre = read_point(*c, where + ".centre");
     if (const auto* p = find_key(a, "polygon")) {
       if (!p->is_array()) throw Error("job key '" + where + ".polygon' must be [[x, y], ...]");
+      if (p->as_array().size() > max_polygon_points)
+        throw Error("job key '" + where + ".polygon' has " + std::to_string(p->as_array().size()) +
+                    " points, more than " + std::to_string(max_polygon_points) +
+                    " (the refinement tests every element against every edge); give fewer points");
       int j = 0;
       for (const auto& q : p->as_array()) s.polygon.push_back(read_point(q, where + ".polygon[" + std::to_string(j++) + "]"));
     }
@@ -397,6 +406,9 @@ void check_job(const Job& job) {
     check_int(a.tooth, w + "tooth", -max_teeth, max_teeth);
     check_number(a.centre.x, w + "centre[0]", symmetric(max_length, "mm"));
     check_number(a.centre.y, w + "centre[1]", symmetric(max_length, "mm"));
+    if (a.polygon.size() > max_polygon_points)
+      throw Error("job key '" + w + "polygon' has " + std::to_string(a.polygon.size()) + " points, more than " +
+                  std::to_string(max_polygon_points) + "; give fewer points");
     for (std::size_t j = 0; j < a.polygon.size(); ++j) {
       check_number(a.polygon[j].x, w + "polygon[" + std::to_string(j) + "][0]", symmetric(max_length, "mm"));
       check_number(a.polygon[j].y, w + "polygon[" + std::to_string(j) + "][1]", symmetric(max_length, "mm"));
@@ -431,10 +443,13 @@ Job read_job(const std::string& path) {
     }
   }
   // Deep nesting crashes toml11's recursive parser: refused before parsing.
-  if (const Too_deep deep = toml_too_deep(text, max_toml_nesting); deep.line > 0)
-    throw Error("job file '" + path + "':" + std::to_string(deep.line) + ": " + deep.what + " nest deeper than " +
-                std::to_string(max_toml_nesting) + " levels; a job needs at most 3 (polygon = [[x, y], ...], "
-                "refinement.area)");
+  if (const Too_deep deep = toml_too_deep(text, max_toml_nesting, max_toml_elements); deep.line > 0) {
+    const bool many = std::string(deep.what).find("elements") != std::string::npos;
+    throw Error("job file '" + path + "':" + std::to_string(deep.line) + ": " + deep.what +
+                (many ? " are more than " + std::to_string(max_toml_elements) + " (toml11 reads them in quadratic time)"
+                      : " nest deeper than " + std::to_string(max_toml_nesting) +
+                            " levels; a job needs at most 3 (polygon = [[x, y], ...], refinement.area)"));
+  }
   toml::value root;
   try {
     std::istringstream is(text);

@@ -188,6 +188,15 @@ TEST_CASE("job: deep nesting, directories and huge files are refused before pars
   for (int i = 0; i < 200; ++i) poly += "[" + std::to_string(0.001 * i) + ", 29.5],\n";
   poly += "[0.5, 30.5]]\n";
   CHECK_THAT(job_error("many_floats", poly), !Catch::Contains("nest"));
+  // Arrays and inline tables of 10^5 elements took minutes to parse (quadratic in toml11) and a
+  // polygon of 2 10^5 points hung the refinement: at most 4096 elements, 4096 polygon points.
+  std::string bigpoly = "[gear1]\nmodule = 2\nteeth = 30\n[[refinement.area]]\nbase = 'polygon'\nlevel = 1\npolygon = [";
+  for (int i = 0; i < 4096; ++i) bigpoly += "[0, 1], ";
+  CHECK_THAT(job_error("big_polygon", bigpoly + "[0, 1]]\n"),
+             Catch::Contains("job.toml':7: the elements of one array or inline table are more than 4096"));
+  std::string inl = "[gear1]\nmodule = 2\nteeth = 30\nx = { ";
+  for (int i = 0; i < 5000; ++i) inl += "k" + std::to_string(i) + " = 1, ";
+  CHECK_THAT(job_error("big_inline", inl + "z = 1 }\n"), Catch::Contains("job.toml':4: the elements of one array"));
   const std::string dir = gq_test::temp_dir("job_dir");
   CHECK_THROWS_WITH(read_job(dir), Catch::Contains("is a directory"));
   const std::string big = write_job("huge", "[gear1]\nmodule = 2\nteeth = 30\n# " + std::string(17 << 20, 'x') + "\n");
