@@ -354,6 +354,7 @@ def make_case(i, args, base_files):
             desc = "flags " + " ".join(extra)
     files["job.toml"] = text if isinstance(text, bytes) else text.encode()
     if sub == "sweep":  # two small base meshes, one or two threads (never many on a shared machine)
+        files["out/.keep"] = b""  # sweep writes one file into an existing directory
         name = r.choice(["nseg", "teeth", "pressure_angle", "profile_shift", "section_teeth"])
         rng = r.choice(["1:2:1", "20:21:1", "0:0.5:0.25", "1:2:0", "2:1:1", "nan:1:1", "1:inf:1", "1:2:1e-9", "x"])
         return ([args.gearquad, "sweep", "job.toml", "--vary", f"{name}={rng}", "--jobs", r.choice(["1", "2"]),
@@ -402,6 +403,7 @@ def main():
         d = os.path.join(args.out, f"case{i:05d}")
         os.makedirs(d)
         for n, b in files.items():
+            os.makedirs(os.path.dirname(os.path.join(d, n)), exist_ok=True)
             with open(os.path.join(d, n), "wb") as f:
                 f.write(b)
         rc, out, err, hung, dt = run(cmd, d, args.timeout, args.mem, args.sanitizer)
