@@ -293,10 +293,10 @@ def classify(rc, err, hung, outdir, stdout=b""):
     e = err.decode(errors="replace")
     if hung:
         return "hang", ""
+    if "bad_alloc" in e or "hard rss limit" in e or "out of memory" in e.lower() or "allocation-size-too-big" in e:
+        return "bad_alloc", ""  # before the sanitizer test: ASan reports its memory limit itself
     if "AddressSanitizer" in e or "runtime error:" in e or "LeakSanitizer" in e or rc in (86, 87):
         return "sanitizer", ""
-    if "bad_alloc" in e or "hard rss limit" in e or "out of memory" in e.lower() or "allocation-size-too-big" in e:
-        return "bad_alloc", ""
     if rc is not None and rc < 0:
         return "crash", signal.Signals(-rc).name if -rc in [s.value for s in signal.Signals] else str(rc)
     if rc == 1 and "gearquad: error:" in e:
