@@ -137,9 +137,17 @@ class Mutator:
             return t[:p] + junk + t[p:], f"toml_bytes at {p}"
         elif kind == "deep":
             d = self.r.choice([10, 63, 64, 65, 200, 5000, 100000])
-            o, c = self.r.choice([("[", "]"), ("{ a = ", "}")])
-            lines.insert(k, "deep = " + o * d + "1" + c * d)
-            return "\n".join(lines), f"toml_deep {d} {o.strip()}"
+            form = self.r.choice(["[", "{", "dotted", "header", "inline"])
+            if form in ("[", "{"):
+                o, c = ("[", "]") if form == "[" else ("{ a = ", "}")
+                lines.insert(k, "deep = " + o * d + "1" + c * d)
+            elif form == "dotted":
+                lines.insert(k, "a." * d + "b = 1")
+            elif form == "header":
+                lines.insert(k, "[" + "a." * d + "b]")
+            else:
+                lines.insert(k, "x = { " + "a." * d + "b = 1 }")
+            return "\n".join(lines), f"toml_deep {d} {form}"
         elif kind == "type":
             spots = [(i, l) for i, l in enumerate(lines) if "=" in l and not l.lstrip().startswith(("#", "["))]
             if spots:
@@ -285,10 +293,10 @@ def classify(rc, err, hung, outdir, stdout=b""):
     e = err.decode(errors="replace")
     if hung:
         return "hang", ""
+    if "bad_alloc" in e or "hard rss limit" in e or "out of memory" in e.lower() or "allocation-size-too-big" in e:
+        return "bad_alloc", ""  # before the sanitizer test: ASan reports its memory limit itself
     if "AddressSanitizer" in e or "runtime error:" in e or "LeakSanitizer" in e or rc in (86, 87):
         return "sanitizer", ""
-    if "bad_alloc" in e or "hard rss limit" in e or "out of memory" in e.lower() or "allocation-size-too-big" in e:
-        return "bad_alloc", ""
     if rc is not None and rc < 0:
         return "crash", signal.Signals(-rc).name if -rc in [s.value for s in signal.Signals] else str(rc)
     if rc == 1 and "gearquad: error:" in e:
@@ -346,6 +354,7 @@ def make_case(i, args, base_files):
             desc = "flags " + " ".join(extra)
     files["job.toml"] = text if isinstance(text, bytes) else text.encode()
     if sub == "sweep":  # two small base meshes, one or two threads (never many on a shared machine)
+        files["out/.keep"] = b""  # sweep writes one file into an existing directory
         name = r.choice(["nseg", "teeth", "pressure_angle", "profile_shift", "section_teeth"])
         rng = r.choice(["1:2:1", "20:21:1", "0:0.5:0.25", "1:2:0", "2:1:1", "nan:1:1", "1:inf:1", "1:2:1e-9", "x"])
         return ([args.gearquad, "sweep", "job.toml", "--vary", f"{name}={rng}", "--jobs", r.choice(["1", "2"]),
@@ -394,6 +403,7 @@ def main():
         d = os.path.join(args.out, f"case{i:05d}")
         os.makedirs(d)
         for n, b in files.items():
+            os.makedirs(os.path.dirname(os.path.join(d, n)), exist_ok=True)
             with open(os.path.join(d, n), "wb") as f:
                 f.write(b)
         rc, out, err, hung, dt = run(cmd, d, args.timeout, args.mem, args.sanitizer)
