@@ -138,6 +138,7 @@ Gear_model make_gear_model(const Section& section, const Seeding_options& option
   const double t_decomposition = since(t0);
   t0 = Clock::now();
   out.seeds = seed_curves(out.decomposition, options, section.size() > 1);
+  check_base_mesh_size(out.seeds, section.size(), options); // the whole section, before anything is allocated
   if (report) {
     report->seconds_decomposition = t_decomposition;
     report->seconds_seeding = since(t0);

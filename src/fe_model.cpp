@@ -1,5 +1,6 @@
 #include "gearquad/fe_model.h"
 #include "gearquad/error.h"
+#include "gearquad/mesh_checks.h"
 
 #include <cctype>
 #include <cmath>
@@ -61,10 +62,16 @@ Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result&
   if (!(data.facewidth > 0.0) || !std::isfinite(data.facewidth)) throw Error("the facewidth must be positive (mm)");
   if (!(o.penalty > 0.0) || !std::isfinite(o.penalty)) throw Error("the contact penalty stiffness must be positive");
   if (!(o.overlap >= 0.0) || !std::isfinite(o.overlap)) throw Error("the initial overlap must be zero or positive");
-  if (!(o.friction >= 0.0) || !std::isfinite(o.friction)) throw Error("the friction coefficient must be zero or positive");
+  if (!(o.friction >= 0.0 && o.friction <= 10.0)) throw Error("the friction coefficient must be within 0..10");
   if (contact.contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
-  (void)gear_maps(gear1.mesh, "make_pair_model (gear 1)");
-  (void)gear_maps(gear2.mesh, "make_pair_model (gear 2)");
+  for (const Pair_gear* g : {&gear1, &gear2}) {
+    const std::string which = g == &gear1 ? "gear 1" : "gear 2";
+    (void)gear_maps(g->mesh, "make_pair_model (" + which + ")");
+    const Validity v = check_mesh(g->mesh);
+    if (v.inverted > 0 || !v.conformal)
+      throw Error("the mesh of " + which + " is invalid (" + std::to_string(v.inverted) + " inverted elements" +
+                  (v.conformal ? "" : ", not conformal") + "): " + v.problem + "; fix the mesh before modelling");
+  }
   Fe_model m;
   m.options = o;
   m.youngs_modulus = data.youngs_modulus;
