@@ -34,6 +34,7 @@ add_library(gearquad
   src/decomposition.cpp
   src/seeds.cpp
   src/mesh.cpp
+  src/version.cpp
   src/base_mesh.cpp
   src/mesh_checks.cpp
   src/refinement/refine.cpp
@@ -69,6 +70,7 @@ target_include_directories(gearquad PUBLIC
 target_link_libraries(gearquad PUBLIC CGAL::CGAL PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:toml11::toml11>
                       $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(gearquad PRIVATE -Wall -Wextra)
+set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS GEARQUAD_VERSION="${PROJECT_VERSION}")
 set_target_properties(gearquad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # zlib: compressed .vtu (--compress); without it gearquad builds and says so when asked.
 find_package(ZLIB QUIET)

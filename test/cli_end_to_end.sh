@@ -117,4 +117,15 @@ if PATH="$out/fakebin:$PATH" "$gq" solve "$data/paper_pair.toml" -o "$out/failso
 elif [ -e "$out/failsolve/results.json" ] || ! grep -q "CalculiX failed" "$out/err.txt"; then
   echo "FAILED: solve with a failing ccx left results or no message"; fail=1
 else echo "ok: a failing ccx gives an error and no results.json"; fi
+
+# Command-line conventions: usage errors exit 1 with CLI11's message; --version; the version in the JSON.
+for args in "mesh" "mesh '$data/paper_pair.toml' --nseg 0 -o '$out/u'" "mesh '$data/paper_pair.toml' --bogus -o '$out/u'" \
+            "mesh '$data/paper_pair.toml' --teeth -1 -o '$out/u'" "frobnicate"; do
+  eval "'$gq' $args" >/dev/null 2>"$out/err.txt"; rc=$?
+  if [ $rc -ne 1 ] || [ ! -s "$out/err.txt" ] || grep -q '[0-9]\{40\}' "$out/err.txt"; then
+    echo "FAILED: usage error 'gearquad $args' exited $rc or printed no short message"; fail=1
+  else echo "ok: usage error exits 1: gearquad $args"; fi
+done
+check "'$gq' --version | grep -q '^gearquad [0-9]*\.[0-9]*\.[0-9]*$'" "--version"
+check "python3 -c \"import json,sys; r=json.load(open('$pp/report.json')); sys.exit(0 if r['gearquad_version'] else 1)\"" "version in report.json"
 exit $fail

@@ -7,6 +7,7 @@
 
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
+#include "gearquad/version.h"
 #include "gearquad/fe_model.h"
 #include "gearquad/fe_results.h"
 #include "gearquad/mesh_readers.h"
@@ -164,6 +165,7 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   else throw Error("--colour " + colour + ": use auto, patch, level or quality");
   const Base_mesh& bm = run.base;
   nlohmann::ordered_json r;
+  r["gearquad_version"] = version();
   r["job"] = job_path;
   r["gear"] = o.gear;
   r["method"] = method;

@@ -7,6 +7,7 @@
 
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
+#include "gearquad/version.h"
 #include "gearquad/fe_model.h"
 #include "gearquad/fe_results.h"
 #include "gearquad/mesh_readers.h"
@@ -99,6 +100,7 @@ int cmd_model(const std::string& job_path, const std::string& dir, const std::st
   write_vtu(out.open(out_path(dir, "mesh_gear2.vtu")), fm.body[1].mesh, enc);
   timing["write_vtu"] = P.done(t, "wrote mesh_gear1.vtu, mesh_gear2.vtu");
   nlohmann::ordered_json r;
+  r["gearquad_version"] = version();
   r["job"] = job_path;
   r["dialect"] = dialect;
   r["model"] = model_json(fm);
@@ -127,6 +129,7 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
   const double secs = P.done(t, "CalculiX solved and its results read");
   const Hertz_result& h = res.hertz;
   nlohmann::ordered_json r;
+  r["gearquad_version"] = version();
   r["job"] = job_path;
   r["model"] = model_json(fm);
   r["solver"] = {{"program", "CalculiX ccx"}, {"seconds", secs}};

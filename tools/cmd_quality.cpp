@@ -7,6 +7,7 @@
 
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
+#include "gearquad/version.h"
 #include "gearquad/fe_model.h"
 #include "gearquad/fe_results.h"
 #include "gearquad/mesh_readers.h"
@@ -46,6 +47,7 @@ int cmd_quality(const std::string& path, bool json, const std::string& elements_
   }
   if (json) {
     nlohmann::ordered_json j = quality_json(s);
+    j["gearquad_version"] = version();
     j["file"] = path;
     j["format"] = r.format;
     j["nodes"] = r.nodes.size();

@@ -5,6 +5,7 @@
 
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
+#include "gearquad/version.h"
 #include "gearquad/fe_model.h"
 #include "gearquad/fe_results.h"
 #include "gearquad/mesh_readers.h"
@@ -39,8 +40,8 @@ int main(int argc, char** argv) {
   geo->add_option("job", job, "Job file (TOML)")->required();
   geo->add_option("-o,--output", dir, "Output directory (created if missing)")->required();
   geo->add_option("--gear", o.gear, "Gear of a pair: 1 (driving) or 2")->check(CLI::Range(1, 2));
-  geo->add_option("--teeth", o.teeth, "Teeth in the section (1..z), overrides section.teeth");
-  geo->add_option("--samples", samples, "Sampled segments per curve in boundary.csv");
+  geo->add_option("--teeth", o.teeth, "Teeth in the section (1..z), overrides section.teeth")->check(CLI::Range(1, 10000));
+  geo->add_option("--samples", samples, "Sampled segments per curve in boundary.csv")->check(CLI::Range(2, 100000));
 
   auto* mesh = app.add_subcommand("mesh", "Mesh one gear of the job: base mesh (decomposition, seeds, transfinite "
                                           "interpolation), local refinement and smoothing when the job asks for them; "
@@ -50,9 +51,9 @@ int main(int argc, char** argv) {
   mesh->add_option("job", job, "Job file (TOML)")->required();
   mesh->add_option("-o,--output", dir, "Output directory (created if missing)")->required();
   mesh->add_option("--gear", o.gear, "Gear of a pair: 1 (driving) or 2")->check(CLI::Range(1, 2));
-  mesh->add_option("--teeth", o.teeth, "Teeth in the section (1..z), overrides section.teeth");
+  mesh->add_option("--teeth", o.teeth, "Teeth in the section (1..z), overrides section.teeth")->check(CLI::Range(1, 10000));
   mesh->add_option("--nseg", o.nseg, "Automatic seeding with this nseg (§3.3), overrides the job's mesh settings")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000));
   mesh->add_flag("--nodes", nodes, "Draw the nodes in mesh.svg");
   mesh->add_option("--colour", colour, "Colour elements in mesh.svg: auto (level when refined, else patch), patch, level or quality");
   mesh->add_flag("--no-refine", no_refine, "Skip local refinement even when the job asks for it");
@@ -84,7 +85,7 @@ int main(int argc, char** argv) {
     c->add_option("--penalty", penalty, "Contact stiffness of the linear pressure-overclosure law, MPa/mm "
                                         "(default: model.penalty of the job, else 1e8)");
     c->add_option("--friction", friction, "Coulomb friction coefficient (default: model.friction, else 0 = frictionless)");
-    c->add_option("--nseg", o.nseg, "Automatic seeding with this nseg")->check(CLI::PositiveNumber);
+    c->add_option("--nseg", o.nseg, "Automatic seeding with this nseg")->check(CLI::Range(1, 1000));
     c->add_flag("--no-refine", no_refine, "Uniform meshes: no local refinement (the paper's Reference model with --nseg 32)");
     c->add_flag("--no-smooth", no_smooth, "No smoothing");
     c->add_flag("--ascii", ascii, "ASCII mesh_gear*.vtu (default: binary, VTK appended raw data)");
@@ -111,13 +112,16 @@ int main(int argc, char** argv) {
                     "fillet_radius_coef_right, section_teeth, nseg")
       ->required();
   sweep->add_option("-o,--output", csv, "CSV file to write")->required();
-  sweep->add_option("--jobs", jobs, "Worker threads (default: all cores)");
+  sweep->add_option("--jobs", jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, 256));
   sweep->add_option("--gear", o.gear, "Gear of a pair: 1 or 2")->check(CLI::Range(1, 2));
 
+  app.set_version_flag("--version", std::string("gearquad ") + gearquad::version());
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version print and exit 0; every usage error is exit status 1 with CLI11's message.
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 1;
   }
   try {
     if (*geo) return cmd_geometry(job, dir, o, samples);
