@@ -34,6 +34,7 @@ add_library(gearquad
   src/decomposition.cpp
   src/seeds.cpp
   src/mesh.cpp
+  src/cgal_interop.cpp
   src/version.cpp
   src/base_mesh.cpp
   src/mesh_checks.cpp
@@ -94,6 +95,8 @@ if(GEARQUAD_BUILD_TOOLS)
   target_link_libraries(gearquad_cli PRIVATE Threads::Threads)
   add_executable(gearquad_example examples/mesh_and_use_cgal.cpp)
   target_link_libraries(gearquad_example PRIVATE gearquad)
+  add_executable(gearquad_example_own_tooth examples/own_tooth_and_area.cpp)
+  target_link_libraries(gearquad_example_own_tooth PRIVATE gearquad)
   install(TARGETS gearquad_cli RUNTIME DESTINATION bin)
 endif()
 

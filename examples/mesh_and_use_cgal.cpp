@@ -24,9 +24,10 @@ int main(int argc, char** argv) {
   PMP::triangulate_faces(tri);
   std::cout << "quads: " << bm.mesh.number_of_faces() << ", triangles: " << tri.number_of_faces()
             << ", area (PMP): " << PMP::area(tri) << " mm^2\n";
-  // Our property maps are ordinary Surface_mesh property maps.
-  auto level = bm.mesh.property_map<gearquad::Face_index, int>("f:gq_level").first;
-  std::cout << "level of the first face: " << level[*bm.mesh.faces().begin()] << "\n";
+  // Our property maps are ordinary Surface_mesh property maps (mesh.h lists them).
+  const auto maps = gearquad::find_gear_maps(bm.mesh);
+  if (!maps) return 1;
+  std::cout << "level of the first face: " << maps->level[*bm.mesh.faces().begin()] << "\n";
   if (argc > 1 && !CGAL::IO::write_OFF(argv[1], bm.mesh)) return 1;
   return 0;
 }

@@ -36,6 +36,7 @@ if(GEARQUAD_BUILD_TOOLS)
            COMMAND ${CMAKE_COMMAND} -E env bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.sh
                    $<TARGET_FILE:gearquad_cli> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
   add_test(NAME example_program COMMAND gearquad_example ${CMAKE_CURRENT_BINARY_DIR}/example.off)
+  add_test(NAME example_own_tooth_and_area COMMAND gearquad_example_own_tooth)
 endif()
 
 # The installed package works for a consumer project: install to a scratch prefix, then
