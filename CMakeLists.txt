@@ -21,9 +21,12 @@ option(GEARQUAD_BUILD_TOOLS "Build the gearquad command-line program" ON)
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 include(cmake/sanitizers.cmake)
 find_package(CGAL REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# 5.5 (Debian 12) or newer, CGAL 6 included: CGAL's own version file accepts only its major
+# version, so the minimum is checked here.
+if(CGAL_VERSION VERSION_LESS 5.5)
+  message(FATAL_ERROR "gearquad needs CGAL 5.5 or newer (found ${CGAL_VERSION}); Debian 12's libcgal-dev is 5.5")
+endif()
 find_package(toml11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 
 add_library(gearquad
   src/curve.cpp
@@ -68,8 +71,7 @@ target_include_directories(gearquad PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 # Header-only private dependencies stay out of the installed link interface.
-target_link_libraries(gearquad PUBLIC CGAL::CGAL PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:toml11::toml11>
-                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(gearquad PUBLIC CGAL::CGAL PRIVATE $<BUILD_INTERFACE:toml11::toml11>)
 target_compile_options(gearquad PRIVATE -Wall -Wextra)
 set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS GEARQUAD_VERSION="${PROJECT_VERSION}")
 set_target_properties(gearquad PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -86,6 +88,7 @@ endif()
 
 if(GEARQUAD_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
   add_executable(gearquad_cli tools/gearquad.cpp tools/cmd_mesh.cpp tools/cmd_model.cpp tools/cmd_quality.cpp
                             tools/report_json.cpp tools/sweep.cpp)
   set_target_properties(gearquad_cli PROPERTIES OUTPUT_NAME gearquad)

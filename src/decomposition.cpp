@@ -1,5 +1,6 @@
 #include "gearquad/decomposition.h"
 #include "gearquad/error.h"
+#include "detail/cgal_compat.h"
 #include "detail/exact.h"
 
 #include <CGAL/Polygon_2_algorithms.h>
@@ -40,7 +41,7 @@ Vec2 meet_axis(const Vec2& p, const Vec2& u, const char* what) {
   const K::Line_2 axis(K::Point_2(0, 0), K::Point_2(0, 1));
   const auto hit = CGAL::intersection(line, axis);
   if (hit) {
-    if (const K::Point_2* q = boost::get<K::Point_2>(&*hit)) return {0.0, q->y()};
+    if (const K::Point_2* q = detail::get_if<K::Point_2>(*hit)) return {0.0, q->y()};
   }
   throw Error(std::string("the normal at ") + what + " is parallel to the tooth axis Y_L: the decomposition needs it to cross the axis");
 }
