@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 int main(int argc, char** argv) {
   using namespace gearquad;
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
     c->add_option("-o,--output", dir, "Output directory (created if missing)")->required();
     c->add_option("--method", fe_method, "Meshes: proposed or argyris");
     c->add_option("--penalty", penalty, "Contact stiffness of the linear pressure-overclosure law, MPa/mm "
-                                        "(default: model.penalty of the job, else 1e8)");
+                                        "(default: model.penalty of the job, else " + [] { std::ostringstream o; o << Contact_law{}.penalty; return o.str(); }() + ")");
     c->add_option("--friction", friction, "Coulomb friction coefficient (default: model.friction, else 0 = frictionless)");
     c->add_option("--nseg", o.nseg, "Automatic seeding with this nseg")->check(CLI::Range(1, 1000));
     c->add_flag("--no-refine", no_refine, "Uniform meshes: no local refinement (the paper's Reference model with --nseg 32)");

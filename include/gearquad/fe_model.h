@@ -23,6 +23,7 @@
 //                 CalculiX: *NODE FILE, *EL FILE, *CONTACT FILE (ASCII .frd) and *NODE PRINT
 #pragma once
 #include "gearquad/contact.h"
+#include "gearquad/contact_law.h"
 #include "gearquad/mesh.h"
 #include "gearquad/pair_analysis.h"
 #include "gearquad/section.h"
@@ -38,9 +39,9 @@ enum class Dialect { abaqus, calculix };
 
 struct Model_options {
   std::string method = "proposed";  ///< how the meshes were made ("proposed" or "argyris"), for the record
-  double penalty = 1e8;             ///< linear pressure-overclosure slope, MPa/mm
-  double overlap = 5e-4;            ///< initial interference at the contact, mm
-  double friction = 0.0;            ///< Coulomb coefficient; 0 = frictionless
+  double penalty = Contact_law{}.penalty;   ///< linear pressure-overclosure slope, MPa/mm
+  double overlap = Contact_law{}.overlap;   ///< initial interference at the contact, mm
+  double friction = Contact_law{}.friction; ///< Coulomb coefficient; 0 = frictionless
   // Used by the Job overload (pipeline.h) only:
   int nseg = 0;                     ///< override the job's seeding (0 = the job's)
   bool refine = true, smooth = true;

@@ -1,6 +1,7 @@
 // gearquad: the job file (TOML) that describes gears, section and the later stages' options.
 #pragma once
 #include "gearquad/auto_areas.h"
+#include "gearquad/contact_law.h"
 #include "gearquad/geometry.h"
 #include "gearquad/seeds.h"
 #include "gearquad/smoothing_options.h"
@@ -29,9 +30,9 @@ struct Refinement_spec {
 
 /// [model]: the finite element model of the pair (§5).
 struct Model_spec {
-  double penalty = 1e8;          ///< linear pressure-overclosure slope, MPa/mm
-  double overlap = 5e-4;         ///< initial interference, mm
-  double friction = 0.0;
+  double penalty = Contact_law{}.penalty;   ///< linear pressure-overclosure slope, MPa/mm
+  double overlap = Contact_law{}.overlap;   ///< initial interference, mm
+  double friction = Contact_law{}.friction;
   /// Extra refinement around Q for the model only (0 = none): the contact needs about ten
   /// elements across its width for a converged penalty pressure.
   double contact_radius = 0.0;
