@@ -60,7 +60,9 @@ add_library(gearquad
   src/fe/results.cpp
   src/fe/plots.cpp
   src/writers.cpp
-  src/mesh_writers.cpp
+  src/writers/vtu.cpp
+  src/writers/msh.cpp
+  src/writers/mesh_svg.cpp
   src/svg.cpp
   src/atomic_file.cpp
   src/binary_readers.cpp
