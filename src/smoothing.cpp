@@ -28,23 +28,65 @@ struct Local {
     for (int k = 0; k < 4; ++k) m = std::max(m, oddy_corner(p[(k + 1) % 4] - p[k], p[(k + 3) % 4] - p[k]));
     return m;
   }
-  double objective(const int* fs, int n, int v, const Vec2& x) const {
+};
+
+// The faces around one node while it is being moved: the other corners do not move, so their
+// points and the corner opposite the node (whose f_O does not involve it) are taken once. Every
+// value is computed by the same expressions, in the same order, as face by face from the mesh.
+struct Node_faces {
+  struct Face { Vec2 p[4]; int kv = 0; double opp = 0; };
+  std::vector<Face> f;
+  int n = 0;
+
+  void set(const Local& L, const int* fs, int count, int v) {
+    n = count;
+    if (f.size() < static_cast<std::size_t>(n)) f.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const auto& q = L.faces[fs[i]];
+      Face& F = f[i];
+      F.kv = 0;
+      for (int k = 0; k < 4; ++k) { if (q[k] == v) F.kv = k; else F.p[k] = L.pos[q[k]]; }
+      const int k = (F.kv + 2) % 4;
+      F.opp = oddy_corner(F.p[(k + 1) % 4] - F.p[k], F.p[(k + 3) % 4] - F.p[k]);
+    }
+  }
+  // f_O of face i with the node at x.
+  double face_oddy(int i, const Vec2& x) const {
+    const Face& F = f[i];
+    Vec2 p[4] = {F.p[0], F.p[1], F.p[2], F.p[3]};
+    p[F.kv] = x;
+    const int ko = (F.kv + 2) % 4;
+    double m = 0;
+    for (int k = 0; k < 4; ++k) m = std::max(m, k == ko ? F.opp : oddy_corner(p[(k + 1) % 4] - p[k], p[(k + 3) % 4] - p[k]));
+    return m;
+  }
+  double objective(const Vec2& x) const {
     double s = 0;
-    for (int i = 0; i < n; ++i) s += face_oddy(fs[i], v, x);
+    for (int i = 0; i < n; ++i) s += face_oddy(i, x);
     return s / n;
   }
-  // Gradient of the objective with respect to vertex v (the active corner of each face).
-  Vec2 gradient(const int* fs, int n, int v, const Vec2& x) const {
+  // objective(x) < f0. The partial sums of non-negative terms never decrease (rounding is
+  // monotone), so once one reaches f0 the whole sum does: the same answer, earlier.
+  bool objective_below(const Vec2& x, double f0) const {
+    double s = 0;
+    for (int i = 0; i < n; ++i) {
+      s += face_oddy(i, x);
+      if (!(s / n < f0)) return false;
+    }
+    return s / n < f0;
+  }
+  // Gradient of the objective with respect to the node (the active corner of each face).
+  Vec2 gradient(const Vec2& x) const {
     Vec2 g{0, 0};
     for (int i = 0; i < n; ++i) {
-      const auto& q = faces[fs[i]];
-      Vec2 p[4];
-      int kv = -1;
-      for (int k = 0; k < 4; ++k) { p[k] = q[k] == v ? x : pos[q[k]]; if (q[k] == v) kv = k; }
+      const Face& F = f[i];
+      Vec2 p[4] = {F.p[0], F.p[1], F.p[2], F.p[3]};
+      const int kv = F.kv, ko = (kv + 2) % 4;
+      p[kv] = x;
       int best = 0;
       double m = -1;
       for (int k = 0; k < 4; ++k) {
-        const double c = oddy_corner(p[(k + 1) % 4] - p[k], p[(k + 3) % 4] - p[k]);
+        const double c = k == ko ? F.opp : oddy_corner(p[(k + 1) % 4] - p[k], p[(k + 3) % 4] - p[k]);
         if (c > m) { m = c; best = k; }
       }
       const int k = best, n1 = (k + 1) % 4, n2 = (k + 3) % 4;
@@ -63,11 +105,11 @@ struct Local {
     }
     return g / n;
   }
-  bool all_positive(const int* fs, int n, int v, const Vec2& x) const {
+  bool all_positive(const Vec2& x) const {
     for (int i = 0; i < n; ++i) {
-      const auto& q = faces[fs[i]];
-      std::array<Vec2, 4> p;
-      for (int k = 0; k < 4; ++k) p[k] = q[k] == v ? x : pos[q[k]];
+      const Face& F = f[i];
+      std::array<Vec2, 4> p{F.p[0], F.p[1], F.p[2], F.p[3]};
+      p[F.kv] = x;
       // A corner whose cross product clearly exceeds the rounding bound turns left; only
       // the doubtful ones go to the exact predicate.
       bool sure = true;
@@ -139,6 +181,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     ++rep.sliding_nodes;
   }
   Local L{faces, pos};
+  Node_faces NF;
   auto stats = [&] {
     double s = 0, mx = 0;
     for (std::size_t f = 0; f < faces.size(); ++f) { const double q = L.face_oddy(static_cast<int>(f), -1, {}); s += q; mx = std::max(mx, q); }
@@ -159,17 +202,18 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       const int n = count[vi + 1] - count[vi];
       if (n == 0) continue;
       const Vec2 x = pos[vi];
-      const double f0 = L.objective(fs, n, v, x);
+      NF.set(L, fs, n, v);
+      const double f0 = NF.objective(x);
       if (!(f0 > 0) || !std::isfinite(f0)) continue;
       // Local length scale: the shortest edge at the node.
       double h = inf;
       for (int i = 0; i < n; ++i) for (int w : faces[fs[i]]) if (w != v) h = std::min(h, norm(pos[w] - x));
       if (kind[vi] == 1) {
-        const Vec2 G = L.gradient(fs, n, v, x);
+        const Vec2 G = NF.gradient(x);
         if (!(norm(G) * h > 1e-14 * f0)) continue; // stationary
         // Hessian by forward differences of the analytic gradient, symmetrized.
         const double e = 1e-7 * h;
-        const Vec2 gx = L.gradient(fs, n, v, x + Vec2{e, 0}), gy = L.gradient(fs, n, v, x + Vec2{0, e});
+        const Vec2 gx = NF.gradient(x + Vec2{e, 0}), gy = NF.gradient(x + Vec2{0, e});
         double a = (gx.x - G.x) / e, d = (gy.y - G.y) / e;
         double b = 0.5 * ((gx.y - G.y) + (gy.x - G.x)) / e;
         // Positive definite: clamp the eigenvalues of [[a b][b d]].
@@ -186,7 +230,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         if (cap < alpha) alpha = cap;
         for (int it = 0; it < 30; ++it, alpha *= 0.5) {
           const Vec2 y = x + step * alpha;
-          if (L.objective(fs, n, v, y) < f0 && L.all_positive(fs, n, v, y)) {
+          if (NF.objective_below(y, f0) && NF.all_positive(y)) {
             pos[vi] = y;
             max_move = std::max(max_move, norm(y - x) / h);
             moved[vi] = 1;
@@ -197,7 +241,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         Slide& s = slide[vi];
         const Curve c = section.curve(s.tooth, static_cast<Boundary_curve>(s.curve));
         auto at = [&](double t) { return c.point(t); };
-        auto dfdt = [&](double t) { return dot(L.gradient(fs, n, v, at(t)), c.tangent(t)) * c.length(); };
+        auto dfdt = [&](double t) { return dot(NF.gradient(at(t)), c.tangent(t)) * c.length(); };
         const double dt = 1e-6 * (s.hi - s.lo);
         const double g = dfdt(s.t);
         const double hh = (dfdt(std::min(s.hi, s.t + dt)) - dfdt(std::max(s.lo, s.t - dt))) / (2 * dt);
@@ -207,7 +251,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
           double t = s.t + alpha * step;
           t = std::clamp(t, s.lo + 0.1 * (s.t - s.lo), s.hi - 0.1 * (s.hi - s.t));
           const Vec2 y = at(t);
-          if (L.objective(fs, n, v, y) < f0 && L.all_positive(fs, n, v, y)) {
+          if (NF.objective_below(y, f0) && NF.all_positive(y)) {
             max_move = std::max(max_move, norm(y - x) / h);
             pos[vi] = y;
             s.t = t;
