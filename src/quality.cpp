@@ -45,19 +45,22 @@ std::vector<std::array<Vec2, 4>> mesh_quads(const Mesh& m) {
   return out;
 }
 
-Quality_summary summarize_quality(const std::vector<std::array<Vec2, 4>>& quads, std::size_t tri, std::size_t other) {
+namespace {
+
+// The summary accumulated element by element, in face order (so that every sum is the same
+// whether the metrics come from a list of quads or straight from the mesh).
+struct Summary_acc {
   Quality_summary s;
-  s.elements = quads.size();
-  s.triangles = tri;
-  s.other = other;
-  s.oddy_bins = {0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0};
-  s.oddy_counts.assign(s.oddy_bins.size(), 0);
   std::vector<double> oddy;
-  oddy.reserve(quads.size());
   double sum = 0, sj_sum = 0;
-  for (const auto& q : quads) {
+
+  explicit Summary_acc(std::size_t n) {
+    s.oddy_bins = {0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0};
+    s.oddy_counts.assign(s.oddy_bins.size(), 0);
+    oddy.reserve(n);
+  }
+  void add(const std::array<Vec2, 4>& q, const Quad_quality& r) {
     if (!quad_is_positive(q)) ++s.inverted;
-    const Quad_quality r = quad_quality(q);
     oddy.push_back(r.oddy);
     sum += r.oddy;
     sj_sum += r.scaled_jacobian;
@@ -70,13 +73,26 @@ Quality_summary summarize_quality(const std::vector<std::array<Vec2, 4>>& quads,
     while (b + 1 < s.oddy_bins.size() && r.oddy >= s.oddy_bins[b + 1]) ++b;
     ++s.oddy_counts[b];
   }
-  if (!quads.empty()) {
-    s.oddy_avg = sum / quads.size();
-    s.scaled_jacobian_avg = sj_sum / quads.size();
-    std::nth_element(oddy.begin(), oddy.begin() + oddy.size() / 2, oddy.end());
-    s.oddy_median = oddy[oddy.size() / 2];
+  Quality_summary finish(std::size_t tri, std::size_t other) {
+    s.elements = oddy.size();
+    s.triangles = tri;
+    s.other = other;
+    if (!oddy.empty()) {
+      s.oddy_avg = sum / oddy.size();
+      s.scaled_jacobian_avg = sj_sum / oddy.size();
+      std::nth_element(oddy.begin(), oddy.begin() + oddy.size() / 2, oddy.end());
+      s.oddy_median = oddy[oddy.size() / 2];
+    }
+    return s;
   }
-  return s;
+};
+
+} // namespace
+
+Quality_summary summarize_quality(const std::vector<std::array<Vec2, 4>>& quads, std::size_t tri, std::size_t other) {
+  Summary_acc acc(quads.size());
+  for (const auto& q : quads) acc.add(q, quad_quality(q));
+  return acc.finish(tri, other);
 }
 
 Quality_summary compute_quality(Mesh& m) {
@@ -85,17 +101,29 @@ Quality_summary compute_quality(Mesh& m) {
   auto amin = m.add_property_map<Face_index, double>("f:gq_min_angle", 0.0).first;
   auto amax = m.add_property_map<Face_index, double>("f:gq_max_angle", 0.0).first;
   auto ar = m.add_property_map<Face_index, double>("f:gq_aspect_ratio", 0.0).first;
-  const auto quads = mesh_quads(m);
-  std::size_t i = 0;
+  // Each face's metrics once, straight from the mesh, stored and summarized (mesh_quads and
+  // summarize_quality would give the same numbers, with a copy of every corner and the
+  // metrics computed twice).
+  Summary_acc acc(m.number_of_faces());
   for (Face_index f : m.faces()) {
-    const Quad_quality r = quad_quality(quads[i++]);
+    std::array<Vec2, 4> q;
+    const Halfedge_index h0 = m.halfedge(f);
+    Halfedge_index h = h0;
+    int k = 0;
+    do {
+      if (k < 4) { const Point_3& p = m.point(m.target(h)); q[k] = {p.x(), p.y()}; }
+      ++k;
+      h = m.next(h);
+    } while (h != h0);
+    const Quad_quality r = quad_quality(q);
     M.quality[f] = r.oddy;
     sj[f] = r.scaled_jacobian;
     amin[f] = r.min_angle;
     amax[f] = r.max_angle;
     ar[f] = r.aspect_ratio;
+    acc.add(q, r);
   }
-  return summarize_quality(quads);
+  return acc.finish(0, 0);
 }
 
 } // namespace gearquad
