@@ -5,6 +5,7 @@
 #include "gearquad/quality.h"
 
 #include <chrono>
+#include <type_traits>
 #include <cmath>
 
 namespace gearquad {
@@ -158,7 +159,7 @@ Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
   const Decomposition& d = model.decomposition;
   const Seeds& s = model.seeds;
   const auto t0 = Clock::now();
-  const Tooth_template T = build_template(d, s);
+  Tooth_template T = build_template(d, s);
   const int N = section.size();
   const std::size_t nt = T.pos.size();
   std::vector<std::vector<int>> gid(N, std::vector<int>(nt, -1));
@@ -205,12 +206,20 @@ Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
     M.logical[v] = glog[g];
     M.boundary[v] = gb[g];
   }
+  // The node tables are in the mesh now: free them (and the template's nodes) before the
+  // faces are built, where the memory peaks. The faces read their corners back from the mesh's
+  // points, which hold the same doubles.
+  auto release = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+  release(made); release(gpos); release(glog); release(gb);
+  release(T.pos); release(T.logical); release(T.bparam);
+  auto xy_of = [&](int g) { const Point_3& p = m.point(Vertex_index(g)); return Vec2{p.x(), p.y()}; };
+  {
   detail::Quad_builder builder(m, next, 2 * (static_cast<std::size_t>(next) + N * T.quads.size() + 1));
   for (int i = 0; i < N; ++i) {
     const int k = section.indices[i];
     for (const auto& q : T.quads) {
       const auto& g = gid[i];
-      const std::array<Vec2, 4> pts{gpos[g[q.v[0]]], gpos[g[q.v[1]]], gpos[g[q.v[2]]], gpos[g[q.v[3]]]};
+      const std::array<Vec2, 4> pts{xy_of(g[q.v[0]]), xy_of(g[q.v[1]]), xy_of(g[q.v[2]]), xy_of(g[q.v[3]])};
       if (!quad_is_positive(pts))
         throw Error(std::string("patch ") + patch_letter[q.patch] + " of tooth " + std::to_string(k) +
                     " folds: an element near (" + std::to_string(pts[0].x) + ", " + std::to_string(pts[0].y) +
@@ -227,7 +236,9 @@ Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
       M.quality[f] = quad_oddy(pts);
     }
   }
+  release(T.quads);
   builder.finish();
+  } // the builder's tables go here
   // Tag boundary edges with their curve; vertices no longer on the boundary (shared rim
   // sides) lose their boundary parameter.
   for (int i = 0; i < N; ++i) {
