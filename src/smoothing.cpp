@@ -76,8 +76,10 @@ struct Node_faces {
     return s / n < f0;
   }
   // Gradient of the objective with respect to the node (the active corner of each face).
-  Vec2 gradient(const Vec2& x) const {
+  // With `objective`, also the objective there (the same corner values, summed as objective()).
+  Vec2 gradient(const Vec2& x, double* objective = nullptr) const {
     Vec2 g{0, 0};
+    double s = 0;
     for (int i = 0; i < n; ++i) {
       const Face& F = f[i];
       Vec2 p[4] = {F.p[0], F.p[1], F.p[2], F.p[3]};
@@ -85,10 +87,13 @@ struct Node_faces {
       p[kv] = x;
       int best = 0;
       double m = -1;
+      double fm = 0;
       for (int k = 0; k < 4; ++k) {
         const double c = k == ko ? F.opp : oddy_corner(p[(k + 1) % 4] - p[k], p[(k + 3) % 4] - p[k]);
         if (c > m) { m = c; best = k; }
+        fm = std::max(fm, c);
       }
+      s += fm;
       const int k = best, n1 = (k + 1) % 4, n2 = (k + 3) % 4;
       if (kv != k && kv != n1 && kv != n2) continue;
       const Vec2 a = p[n1] - p[k], b = p[n2] - p[k];
@@ -103,6 +108,7 @@ struct Node_faces {
       else if (kv == n1) g += fa;
       else g += fb;
     }
+    if (objective) *objective = s / n;
     return g / n;
   }
   bool all_positive(const Vec2& x) const {
@@ -203,13 +209,16 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       if (n == 0) continue;
       const Vec2 x = pos[vi];
       NF.set(L, fs, n, v);
-      const double f0 = NF.objective(x);
+      // Free nodes: the gradient at x comes with the objective there (needed first).
+      double f0;
+      Vec2 G{0, 0};
+      if (kind[vi] == 1) G = NF.gradient(x, &f0); else f0 = NF.objective(x);
       if (!(f0 > 0) || !std::isfinite(f0)) continue;
       // Local length scale: the shortest edge at the node.
       double h = inf;
       for (int i = 0; i < n; ++i) for (int w : faces[fs[i]]) if (w != v) h = std::min(h, norm(pos[w] - x));
       if (kind[vi] == 1) {
-        const Vec2 G = NF.gradient(x);
+        
         if (!(norm(G) * h > 1e-14 * f0)) continue; // stationary
         // Hessian by forward differences of the analytic gradient, symmetrized.
         const double e = 1e-7 * h;
