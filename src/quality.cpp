@@ -16,20 +16,49 @@ Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
   r.min_angle = 360.0;
   r.max_angle = 0.0;
   double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
+  double cr[4], dt[4];
+  bool all_left = true;
   for (int k = 0; k < 4; ++k) {
     const Vec2 a = q[(k + 1) % 4] - q[k], b = q[(k + 3) % 4] - q[k];
     r.oddy = std::max(r.oddy, oddy_corner(a, b));
     const double la = norm(a), lb = norm(b);
     r.scaled_jacobian = std::min(r.scaled_jacobian, cross(a, b) / (la * lb));
-    // Interior angle at the corner, in (0, 360) for a possibly non-convex quad.
-    double ang = std::atan2(cross(a, b), dot(a, b)) * 180.0 / pi;
-    if (ang < 0) ang += 360.0;
-    r.min_angle = std::min(r.min_angle, ang);
-    r.max_angle = std::max(r.max_angle, ang);
+    cr[k] = cross(a, b);
+    dt[k] = dot(a, b);
+    all_left = all_left && cr[k] > 0.0;
     lmin = std::min(lmin, la);
     lmax = std::max(lmax, la);
   }
   r.aspect_ratio = lmin > 0 ? lmax / lmin : std::numeric_limits<double>::infinity();
+  // Interior angle at a corner, in (0, 360) for a possibly non-convex quad.
+  auto angle = [&](int k) {
+    double ang = std::atan2(cr[k], dt[k]) * 180.0 / pi;
+    if (ang < 0) ang += 360.0;
+    return ang;
+  };
+  // Only the smallest and largest angles are kept, so atan2 runs only for the corners that can
+  // be either. With every corner turning left the angles lie in (0, 180), and corner i's is
+  // certainly below corner j's when sin(theta_j - theta_i) = (d_i c_j - c_i d_j) / (r_i r_j)
+  // exceeds 1e-12: far above the rounding of that expression and of atan2 (a few ulps), so
+  // atan2 keeps the order (and the monotone scaling to degrees at worst makes them equal). A
+  // corner certainly above another is not the minimum, nor, through the chain below it, can
+  // its value be the minimum's: the minimum over the rest is the same number.
+  bool not_min[4] = {false, false, false, false}, not_max[4] = {false, false, false, false};
+  if (all_left) {
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const double v = dt[i] * cr[j] - cr[i] * dt[j];
+        const double bound = 1e-12 * (std::abs(dt[i]) + cr[i]) * (std::abs(dt[j]) + cr[j]);
+        if (v > bound) { not_min[j] = true; not_max[i] = true; }       // theta_i < theta_j
+        else if (v < -bound) { not_min[i] = true; not_max[j] = true; } // theta_j < theta_i
+      }
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (not_min[k] && not_max[k]) continue;
+    const double ang = angle(k);
+    if (!not_min[k]) r.min_angle = std::min(r.min_angle, ang);
+    if (!not_max[k]) r.max_angle = std::max(r.max_angle, ang);
+  }
   return r;
 }
 
