@@ -13,25 +13,12 @@ Vec2 v2(const Point_3& p) { return {p.x(), p.y()}; }
 
 } // namespace
 
-namespace {
-
-// CGAL::orientation(p, q, r) == LEFT_TURN, with Epick's own semi-static filter inline (the
-// same determinant and error bound as CGAL's Static_filters/Orientation_2.h): a clearly
-// positive determinant answers at once, anything else goes to CGAL's predicate itself.
-inline bool left_turn(const Vec2& p, const Vec2& q, const Vec2& r) {
-  const double pqx = q.x - p.x, pqy = q.y - p.y, prx = r.x - p.x, pry = r.y - p.y;
-  const double det = pqx * pry - prx * pqy;
-  double maxx = std::max(std::abs(pqx), std::abs(prx)), maxy = std::max(std::abs(pqy), std::abs(pry));
-  if (maxx > maxy) std::swap(maxx, maxy);
-  if (maxx >= 1e-146 && maxy < 1e153 && det > 8.8872057372592798e-16 * maxx * maxy) return true;
-  return CGAL::orientation(detail::to_cgal(p), detail::to_cgal(q), detail::to_cgal(r)) == CGAL::LEFT_TURN;
-}
-
-} // namespace
-
 bool quad_is_positive(const std::array<Vec2, 4>& q) {
-  return left_turn(q[3], q[0], q[1]) && left_turn(q[0], q[1], q[2]) && left_turn(q[1], q[2], q[3]) &&
-         left_turn(q[2], q[3], q[0]);
+  for (int k = 0; k < 4; ++k)
+    if (CGAL::orientation(detail::to_cgal(q[(k + 3) % 4]), detail::to_cgal(q[k]), detail::to_cgal(q[(k + 1) % 4])) !=
+        CGAL::LEFT_TURN)
+      return false;
+  return true;
 }
 
 Validity check_mesh(const Mesh& m) {
