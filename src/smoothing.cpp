@@ -165,6 +165,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   std::vector<Slide> slide(nv);
   std::vector<char> kind(nv, 0); // 0 fixed, 1 free, 2 sliding
   for (Vertex_index v : m.vertices()) {
+    if (o.is_constrained && o.is_constrained(v.idx())) continue; // the caller's constrained vertices stay
     if (!m.is_border(v, false)) { kind[v.idx()] = 1; ++rep.free_nodes; continue; }
     if (o.boundary != Boundary_motion::slide) continue;
     const Boundary_param b = M.boundary[v];

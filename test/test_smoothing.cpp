@@ -103,3 +103,41 @@ TEST_CASE("smoothing: works on base meshes of asymmetric and undercut teeth", "[
     CHECK(check_mesh(b.mesh).inverted == 0);
   }
 }
+
+TEST_CASE("smoothing: CGAL named parameters set the sweeps and pin constrained vertices", "[smoothing]") {
+  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  Run_options o;
+  o.smooth = false;
+  const Mesh_run run = run_mesh(job, o);
+  // number_of_iterations(3) is Smoothing_options{sweeps = 3}.
+  Mesh a = run.mesh(), b = run.mesh();
+  Smoothing_options so;
+  so.sweeps = 3;
+  const Smoothing_report ra = smooth_oddy(a, run.base.section, so);
+  const Smoothing_report rb = smooth_oddy(b, run.base.section, CGAL::parameters::number_of_iterations(3));
+  CHECK(rb.sweeps_done == ra.sweeps_done);
+  CHECK(rb.sweeps_done <= 3);
+  bool same = true;
+  for (Vertex_index v : a.vertices()) same = same && a.point(v) == b.point(v);
+  CHECK(same);
+  // Pin every interior vertex of tooth 0: none of them moves, the others still do.
+  Mesh c = run.mesh();
+  auto pinned = c.add_property_map<Vertex_index, bool>("v:pinned", false).first;
+  const Gear_maps M = gear_maps(c, "test");
+  std::size_t n_pinned = 0;
+  for (Vertex_index v : c.vertices())
+    if (!c.is_border(v, false) && M.logical[v].tooth == 0) { pinned[v] = true; ++n_pinned; }
+  REQUIRE(n_pinned > 0);
+  std::vector<Point_3> start;
+  for (Vertex_index v : c.vertices()) start.push_back(c.point(v));
+  const Smoothing_report rc = smooth_oddy(c, run.base.section, CGAL::parameters::vertex_is_constrained_map(pinned));
+  std::size_t moved_pinned = 0, moved_free = 0, i = 0;
+  for (Vertex_index v : c.vertices()) {
+    const bool moved = !(c.point(v) == start[i++]);
+    (pinned[v] ? moved_pinned : moved_free) += moved;
+  }
+  CHECK(moved_pinned == 0);
+  CHECK(moved_free > 0);
+  CHECK(rc.free_nodes + n_pinned <= c.number_of_vertices());
+  CHECK(check_mesh(c).inverted == 0);
+}

@@ -10,6 +10,8 @@
 #include "gearquad/section.h"
 #include "gearquad/smoothing_options.h"
 
+#include <CGAL/Named_function_parameters.h>
+
 #include <vector>
 
 namespace gearquad {
@@ -25,5 +27,28 @@ struct Smoothing_report {
 /// Smooths `mesh` in place. `section` gives the boundary curves for sliding nodes (it must be
 /// the section the mesh was built on; only read when boundary == slide).
 Smoothing_report smooth_oddy(Mesh& mesh, const Section& section, const Smoothing_options& options = {});
+
+/// The same with CGAL named parameters, as CGAL's own smoothing functions take them:
+///   number_of_iterations(n)          the sweeps (default 10)
+///   vertex_is_constrained_map(map)   a readable property map Vertex_index -> bool of vertices
+///                                    that stay where they are (default: none)
+/// e.g. smooth_oddy(mesh, section, CGAL::parameters::number_of_iterations(5)
+///                                     .vertex_is_constrained_map(pinned));
+/// Boundary nodes stay fixed; for sliding ones use the Smoothing_options overload.
+template <class NamedParameters>
+Smoothing_report smooth_oddy(Mesh& mesh, const Section& section, const NamedParameters& np) {
+  using CGAL::parameters::choose_parameter;
+  using CGAL::parameters::get_parameter;
+  using CGAL::parameters::is_default_parameter;
+  Smoothing_options o;
+  o.sweeps = choose_parameter(get_parameter(np, CGAL::internal_np::number_of_iterations), o.sweeps);
+  if constexpr (!is_default_parameter<NamedParameters, CGAL::internal_np::vertex_is_constrained_t>::value) {
+    const auto pinned = get_parameter(np, CGAL::internal_np::vertex_is_constrained);
+    o.is_constrained = [pinned](std::size_t v) {
+      return static_cast<bool>(get(pinned, Vertex_index(static_cast<Mesh::size_type>(v))));
+    };
+  }
+  return smooth_oddy(mesh, section, o);
+}
 
 } // namespace gearquad

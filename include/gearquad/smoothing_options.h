@@ -1,6 +1,8 @@
 // gearquad: the options of the smoothing (smoothing.h), apart from the mesh types so that the
 // job can hold them without including CGAL's Surface_mesh.
 #pragma once
+#include <cstddef>
+#include <functional>
 
 namespace gearquad {
 
@@ -13,6 +15,8 @@ struct Smoothing_options {
   int sweeps = 10;                 ///< Gauss-Seidel sweeps (the paper uses 10)
   double tolerance = 1e-9;         ///< stop when no node moved more than this fraction of its element size
   Boundary_motion boundary = Boundary_motion::fixed;
+  /// Vertices (by Vertex_index::idx()) that must not move, beside the fixed boundary; empty: none.
+  std::function<bool(std::size_t vertex)> is_constrained;
 };
 
 } // namespace gearquad
