@@ -9,7 +9,6 @@
 namespace gearquad {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 
 double wrap(double a) { // to (-pi, pi]
   while (a > pi) a -= 2 * pi;

@@ -10,7 +10,6 @@
 namespace gearquad {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 
 std::string upper(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));

@@ -55,7 +55,6 @@ std::pair<int, int> first_self_crossing(const std::vector<Vec2>& poly) {
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 
 const char* const curve_names[boundary_curve_count] = {
     "left_fillet", "left_profile", "top_land", "right_profile", "right_fillet",

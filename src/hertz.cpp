@@ -9,7 +9,6 @@
 namespace gearquad {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 
 std::string fmt(double v) {
   std::ostringstream s;

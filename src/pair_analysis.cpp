@@ -9,7 +9,6 @@
 namespace gearquad {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 constexpr double invalid = -1e300;
 
 std::string fmt(double v, int prec = 6) {

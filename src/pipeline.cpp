@@ -7,7 +7,6 @@
 
 namespace gearquad {
 
-namespace { constexpr double pi = 3.14159265358979323846; }
 
 std::optional<Contact_result> job_contact(const Job& job, const Tooth& g1, const Tooth& g2) {
   if (job.gears.size() < 2 || !(job.centre_distance > 0.0)) return std::nullopt;

@@ -14,7 +14,6 @@
 namespace gearquad {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
 // Shared end points of two curves given in the file may differ by formatting noise only.
 constexpr double join_tolerance = 1e-6; // mm
 

@@ -7,7 +7,6 @@
 
 namespace gearquad {
 
-namespace { constexpr double pi = 3.14159265358979323846; }
 
 Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
   Quad_quality r;

@@ -3,7 +3,6 @@
 
 namespace gearquad {
 
-namespace { constexpr double pi = 3.14159265358979323846; }
 
 double Section::rotation(int k) const { return -k * 2.0 * pi / tooth.teeth; }
 

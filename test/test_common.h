@@ -12,7 +12,7 @@
 
 namespace gq_test {
 
-inline constexpr double pi = 3.14159265358979323846;
+using gearquad::pi;
 
 /// The paper's gear (Table 2).
 inline gearquad::Rack_gear_params paper_gear() {

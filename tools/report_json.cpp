@@ -5,7 +5,6 @@
 
 namespace gearquad::cli {
 namespace {
-constexpr double pi = 3.14159265358979323846;
 } // namespace
 
 nlohmann::ordered_json refinement_json(const Mesh_run& run) {

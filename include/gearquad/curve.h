@@ -14,6 +14,9 @@
 
 namespace gearquad {
 
+/// The one definition of pi in the library.
+inline constexpr double pi = 3.14159265358979323846;
+
 struct Vec2 {
   double x = 0.0, y = 0.0;
   Vec2() = default;

@@ -16,7 +16,6 @@
 
 namespace gearquad {
 namespace {
-constexpr double pi = 3.14159265358979323846;
 } // namespace
 
 Hertz_result hertz_line_contact(const Fe_model& m) {
