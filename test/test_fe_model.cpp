@@ -190,4 +190,18 @@ TEST_CASE("fe model: CalculiX solves the paper's pair: Hertz, torque balance, co
   CHECK(r.rotation1 < 0); // gear 1 turns clockwise under its load
   CHECK(r.von_mises_contact > 0.4 * r.hertz.p_max);
   CHECK(r.von_mises_contact_depth > 0.0);
+  // Results per contact: one pair at the pitch point, carrying the whole load; the integrated
+  // pressure transmits the torque (2.3 % high at this spacing: 9 flank nodes across the contact).
+  REQUIRE(r.contacts.size() == m.contact.contacts.size());
+  const Contact_fe_result& c = r.contacts.at(r.primary);
+  CHECK(c.tooth1 == 0);
+  CHECK_THAT(c.share, WithinAbs(1.0, 1e-12));
+  CHECK(c.p_max == r.p_max);
+  REQUIRE(c.hertz_applies);
+  CHECK(std::abs(c.normal_force / r.hertz.normal_load - 1.0) < 0.03);
+  CHECK(std::abs(c.hertz.p_max / r.hertz.p_max - 1.0) < 0.015); // Hertz at the FE force: sqrt of the force ratio
+  CHECK(std::abs(r.force_balance.relative_error) < 0.03);
+  CHECK_THAT(r.force_balance.applied, WithinAbs(m.torque, 1e-9));
+  CHECK_THAT(r.force_balance.from_contacts, WithinAbs(c.normal_force * c.lever1, 1e-6));
+  CHECK(r.force_balance.ok == (std::abs(r.force_balance.relative_error) <= 0.02));
 }

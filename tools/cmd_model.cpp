@@ -10,6 +10,7 @@
 #include "gearquad/version.h"
 #include "gearquad/fe_model.h"
 #include "gearquad/fe_results.h"
+#include "gearquad/hertz.h"
 #include "gearquad/mesh_readers.h"
 #include "gearquad/quality.h"
 #include "gearquad/mesh_checks.h"
@@ -55,7 +56,7 @@ void print_warnings(const Fe_model& fm) {
 // contact (its normal force from the torque), beside the FE figures.
 Json root_stress_json(const Fe_model& fm, const Hertz_result& h) {
   Json out = Json::array();
-  const Contact_point& cp = fm.contact.contacts.front();
+  const Contact_point& cp = fm.contact.contacts[primary_contact(fm)];
   for (int g = 0; g < 2; ++g) {
     const Tooth& tooth = fm.body[g].section.tooth;
     try {
@@ -69,6 +70,35 @@ Json root_stress_json(const Fe_model& fm, const Hertz_result& h) {
     } catch (const Error& e) {
       out.push_back({{"gear", g + 1}, {"error", e.what()}});
     }
+  }
+  return out;
+}
+
+// Every contact of the solve: teeth, radii, FE force and share, FE pressure and width, Hertz at
+// the FE force with signed curvatures, element size.
+Json contacts_json(const Fe_results& res) {
+  Json out = Json::array();
+  auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  for (std::size_t i = 0; i < res.contacts.size(); ++i) {
+    const Contact_fe_result& c = res.contacts[i];
+    Json j = {{"tooth1", c.tooth1}, {"tooth2", c.tooth2}, {"primary", i == res.primary},
+              {"world", {c.world.x, c.world.y}}, {"radius1_mm", c.radius1}, {"radius2_mm", c.radius2},
+              {"curvature_radius1_mm", num(signed_curvature_radius(c.curvature1))},
+              {"curvature_radius2_mm", num(signed_curvature_radius(c.curvature2))},
+              {"lever1_mm", c.lever1}, {"lever2_mm", c.lever2},
+              {"normal_force_N", c.normal_force}, {"share", c.share},
+              {"p_max_MPa", c.p_max}, {"s_at_p_max_mm", c.s_at_p_max},
+              {"contact_width_fit_mm", c.width_fit}, {"contact_width_nodes_mm", c.width_nodes},
+              {"avg_element_size_mm", c.avg_element_size},
+              {"elements_across_width", c.avg_element_size > 0 ? Json(c.width_fit / c.avg_element_size) : Json(nullptr)}};
+    if (c.hertz_applies)
+      j["hertz_at_fe_force"] = {{"p_max_MPa", c.hertz.p_max}, {"contact_width_mm", 2 * c.hertz.half_width},
+                                {"effective_radius_mm", c.hertz.effective_radius},
+                                {"load_per_length_N_per_mm", c.hertz.load_per_length},
+                                {"p_max_vs_hertz", c.p_max / c.hertz.p_max - 1.0}};
+    else
+      j["hertz_at_fe_force"] = {{"applies", false}, {"why", c.hertz_note}};
+    out.push_back(j);
   }
   return out;
 }
@@ -146,6 +176,22 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
                     {"fillet_loaded_at", {res.von_mises_fillet_at[0].x, res.von_mises_fillet_at[0].y}},
                     {"fillet_other_max_MPa", res.von_mises_fillet[1]},
                     {"fillet_other_at", {res.von_mises_fillet_at[1].x, res.von_mises_fillet_at[1].y}}};
+  r["contacts"] = contacts_json(res);
+  const Force_balance& fb = res.force_balance;
+  r["force_balance"] = {{"load", fm.force_load ? "force" : "torque"},
+                        {"applied", fb.applied},
+                        {"from_contacts", fb.from_contacts},
+                        {"relative_error", fb.relative_error},
+                        {"tolerance", fb.tolerance},
+                        {"ok", fb.ok},
+                        {"normal_load_total_N", fb.normal_load_total},
+                        {"normal_load_expected_N", fb.normal_load_expected},
+                        {"check", fm.force_load ? "sum of the contacts' normal forces = |F|"
+                                                : "sum over contacts of F_i lever1_i = T (N mm)"}};
+  if (!fb.ok)
+    std::cerr << "gearquad: warning: the integrated contact pressure transmits " << fb.from_contacts << " N mm against the applied "
+              << fb.applied << " N mm (" << 100 * fb.relative_error << " %, tolerance " << 100 * fb.tolerance
+              << " %): the contact is not resolved; refine it ([model] contact_elements, contact_level) and solve again\n";
   r["root_stress_iso6336"] = root_stress_json(fm, h);
   const int z1 = fm.body[0].section.tooth.teeth, z2 = fm.body[1].section.tooth.teeth;
   r["rotation_O1_rad"] = res.rotation1;

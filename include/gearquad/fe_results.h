@@ -3,6 +3,7 @@
 #pragma once
 #include "gearquad/calculix.h"
 #include "gearquad/fe_model.h"
+#include "gearquad/hertz.h"
 
 #include <string>
 #include <vector>
@@ -19,6 +20,10 @@ struct Hertz_result {
 };
 Hertz_result hertz_line_contact(const Fe_model& model);
 
+/// The contact of the model the scalar results describe: the one of gear 1's tooth 0 when it
+/// is in contact, the first one otherwise (index into model.contact.contacts).
+std::size_t primary_contact(const Fe_model& model);
+
 struct Pressure_point {
   std::size_t node = 0;
   Vec2 world;
@@ -26,7 +31,48 @@ struct Pressure_point {
   double pressure = 0; ///< MPa
 };
 
+/// One tooth pair in contact, from the FE results: the pressure along gear 1's flank of that
+/// tooth (the slave side, CalculiX's CPRESS), its integral and Hertz at that integral.
+struct Contact_fe_result {
+  int tooth1 = 0, tooth2 = 0;
+  Vec2 world;                           ///< the contact point of the unloaded analysis
+  double radius1 = 0, radius2 = 0;      ///< of the contact point on each gear, mm
+  double curvature1 = 0, curvature2 = 0; ///< signed flank curvatures there, 1/mm (convex > 0)
+  double lever1 = 0, lever2 = 0;        ///< distance from O1 / O2 to the contact normal, mm
+  std::vector<Pressure_point> pressure; ///< nodes of gear 1's right profile of tooth1, by s
+  double p_max = 0, s_at_p_max = 0;
+  double width_nodes = 0, width_fit = 0, p0_fit = 0, centre_fit = 0;
+  /// FE normal force, N: trapezoid of the nodal pressure over the chord lengths between the flank
+  /// nodes, times the facewidth.
+  double normal_force = 0;
+  double share = 0;                     ///< of the sum over all contacts
+  double avg_element_size = 0;          ///< sqrt(area) of gear 1's elements touching the loaded nodes
+  /// Hertz at the FE force (normal_force / facewidth) with the signed curvatures; valid only
+  /// when hertz_applies (a convex-convex or convex-concave, non-conforming contact with load).
+  Hertz_line hertz;
+  bool hertz_applies = false;
+  std::string hertz_note;               ///< why not, when !hertz_applies
+};
+
+/// The integrated contact forces against the load: sum_i F_i lever1_i = T (torque load) or
+/// |sum_i F_i n_i| = |F| (force load), within `tolerance`.
+struct Force_balance {
+  double applied = 0;                   ///< T (N mm) or |F| (N)
+  double from_contacts = 0;             ///< sum_i F_i lever1_i (N mm) or sum_i F_i (N)
+  double relative_error = 0;            ///< from_contacts / applied - 1
+  double normal_load_total = 0;         ///< sum_i F_i, N
+  double normal_load_expected = 0;      ///< T / (sum_i share_i lever1_i): the total normal load that transmits T at the FE shares
+  double tolerance = 0.02;
+  bool ok = false;
+};
+
 struct Fe_results {
+  /// Every contact of the model (m.contact.contacts, same order) with its own pressure, force and
+  /// Hertz; `primary` is the contact the scalar fields below describe (tooth 0 of gear 1 when it
+  /// is in contact, the first contact otherwise).
+  std::vector<Contact_fe_result> contacts;
+  std::size_t primary = 0;
+  Force_balance force_balance;
   std::vector<Pressure_point> pressure; ///< nodes of gear 1's contact flank, by s
   double p_max = 0, s_at_p_max = 0;
   double width_nodes = 0;               ///< between the outermost nodes with pressure
@@ -39,7 +85,7 @@ struct Fe_results {
   double rotation1 = 0;                 ///< rad, counter-clockwise
   double torque2 = 0;                   ///< N mm, from gear 2's nodal reactions about O2
   std::vector<double> von_mises_nodes1; ///< per node of gear 1 (in vertex order), MPa
-  Hertz_result hertz;
+  Hertz_result hertz;                   ///< at the primary contact, with the whole normal load T / lever1 on it
   std::string ccx_log;
 };
 

@@ -9,16 +9,19 @@
 
 namespace gearquad {
 
-std::string pressure_svg(const Fe_results& r) {
-  const double W = 760, H = 460, x0 = 70, y0 = 40, pw = 650, ph = 360;
-  const double b = std::max(r.hertz.half_width, 0.5 * r.width_fit);
-  const double smin = r.centre_fit - 3 * b, smax = r.centre_fit + 3 * b;
-  const double pmax = 1.15 * std::max(r.p_max, r.hertz.p_max);
+namespace {
+
+// One panel: the contact's FE pressure (points) against Hertz at its FE force (line), at y offset top.
+std::string pressure_panel(const Contact_fe_result& c, bool primary, double top) {
+  const double x0 = 70, y0 = top + 40, pw = 650, ph = 300;
+  const double hb = c.hertz_applies ? c.hertz.half_width : 0.0;
+  const double b = std::max({hb, 0.5 * c.width_fit, 0.5 * c.width_nodes, 1e-3});
+  const double smin = c.centre_fit - 3 * b, smax = c.centre_fit + 3 * b;
+  const double pmax = 1.15 * std::max({c.p_max, c.hertz_applies ? c.hertz.p_max : 0.0, 1.0});
   auto X = [&](double s) { return x0 + (s - smin) / (smax - smin) * pw; };
   auto Y = [&](double p) { return y0 + ph - p / pmax * ph; };
-  std::string o = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"760\" height=\"460\">\n"
-                  "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  char buf[256];
+  std::string o;
+  char buf[320];
   std::snprintf(buf, sizeof buf, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"#000\"/>\n", x0, y0, pw, ph);
   o += buf;
   for (int i = 0; i <= 5; ++i) {
@@ -28,32 +31,54 @@ std::string pressure_svg(const Fe_results& r) {
     std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\" font-size=\"11\" text-anchor=\"middle\" font-family=\"sans-serif\">%.3f</text>\n", X(s), y0 + ph + 16, s);
     o += buf;
   }
-  o += "<text x=\"380\" y=\"450\" font-size=\"13\" text-anchor=\"middle\" font-family=\"sans-serif\">distance along the flank from the contact point (mm)</text>\n";
-  o += "<text x=\"16\" y=\"230\" font-size=\"13\" font-family=\"sans-serif\" transform=\"rotate(-90 16 230)\" text-anchor=\"middle\">contact pressure (MPa)</text>\n";
-  // Hertz semi-ellipse centred at the fitted centre.
-  std::string path = "<polyline fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\" points=\"";
-  for (int i = 0; i <= 200; ++i) {
-    const double s = r.centre_fit - r.hertz.half_width + 2 * r.hertz.half_width * i / 200;
-    const double u = (s - r.centre_fit) / r.hertz.half_width;
-    std::snprintf(buf, sizeof buf, "%.2f,%.2f ", X(s), Y(r.hertz.p_max * std::sqrt(std::max(0.0, 1 - u * u))));
-    path += buf;
+  std::snprintf(buf, sizeof buf, "<text x=\"380\" y=\"%g\" font-size=\"13\" text-anchor=\"middle\" font-family=\"sans-serif\">distance along the flank from the contact point (mm)</text>\n", y0 + ph + 34);
+  o += buf;
+  std::snprintf(buf, sizeof buf, "<text x=\"16\" y=\"%g\" font-size=\"13\" font-family=\"sans-serif\" transform=\"rotate(-90 16 %g)\" text-anchor=\"middle\">contact pressure (MPa)</text>\n", y0 + ph / 2, y0 + ph / 2);
+  o += buf;
+  if (c.hertz_applies) { // Hertz semi-ellipse at the FE force, centred at the fitted centre
+    std::string path = "<polyline fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\" points=\"";
+    for (int i = 0; i <= 200; ++i) {
+      const double s = c.centre_fit - hb + 2 * hb * i / 200;
+      const double u = (s - c.centre_fit) / hb;
+      std::snprintf(buf, sizeof buf, "%.2f,%.2f ", X(s), Y(c.hertz.p_max * std::sqrt(std::max(0.0, 1 - u * u))));
+      path += buf;
+    }
+    o += path + "\"/>\n";
   }
-  o += path + "\"/>\n";
-  for (const auto& p : r.pressure) {
+  for (const auto& p : c.pressure) {
     if (p.s < smin || p.s > smax) continue;
     std::snprintf(buf, sizeof buf, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3.5\" fill=\"#1f77b4\"/>\n", X(p.s), Y(p.pressure));
     o += buf;
   }
   std::snprintf(buf, sizeof buf,
-                "<text x=\"%g\" y=\"28\" font-size=\"13\" font-family=\"sans-serif\">FE (points): max %.0f MPa, width %.3f mm; Hertz (line): %.0f MPa, %.3f mm</text>\n",
-                x0, r.p_max, r.width_fit, r.hertz.p_max, 2 * r.hertz.half_width);
+                "<text x=\"%g\" y=\"%g\" font-size=\"13\" font-family=\"sans-serif\">teeth %d / %d%s: %.0f N (%.0f %%); FE (points) max %.0f MPa, width %.3f mm; "
+                "Hertz at the FE force (line): %s</text>\n",
+                x0, top + 28, c.tooth1, c.tooth2, primary ? " (primary)" : "", c.normal_force, 100 * c.share, c.p_max, c.width_fit,
+                c.hertz_applies ? (std::to_string(static_cast<long>(std::lround(c.hertz.p_max))) + " MPa, " +
+                                   std::to_string(2 * c.hertz.half_width).substr(0, 5) + " mm").c_str()
+                                : "does not apply");
   o += buf;
+  return o;
+}
+
+} // namespace
+
+std::string pressure_svg(const Fe_results& r) {
+  // One panel per contact, each against its own Hertz curve (at its FE force).
+  const double panel = 400;
+  const std::size_t n = std::max<std::size_t>(1, r.contacts.size());
+  char head[200];
+  std::snprintf(head, sizeof head, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"760\" height=\"%g\">\n",
+                panel * n + 20);
+  std::string o = head;
+  o += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (std::size_t i = 0; i < r.contacts.size(); ++i) o += pressure_panel(r.contacts[i], i == r.primary, panel * i);
   return o + "</svg>\n";
 }
 
 std::string von_mises_svg(const Fe_model& m, const Fe_results& r) {
   const Mesh& mesh = m.body[0].mesh;
-  const Contact_point& cp = m.contact.contacts.front();
+  const Contact_point& cp = m.contact.contacts[primary_contact(m)];
   // The loaded tooth and its neighbourhood.
   std::vector<Vec2> pts;
   for (Vertex_index v : mesh.vertices()) {

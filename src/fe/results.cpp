@@ -17,10 +17,136 @@
 namespace gearquad {
 namespace {
 constexpr double pi = 3.14159265358979323846;
+
+// One contact: gear 1's right-profile nodes of its tooth, pressure, fit, force, element size, Hertz.
+Contact_fe_result contact_result(const Fe_model& m, std::size_t index, const std::map<std::size_t, std::vector<double>>& contact,
+                                 const std::vector<std::size_t>& id1, const Gear_maps& M1) {
+  const Contact_point& cp = m.contact.contacts[index];
+  const Mesh& m1 = m.body[0].mesh;
+  const Tooth& t1 = m.body[0].section.tooth;
+  const Tooth& t2 = m.body[1].section.tooth;
+  Contact_fe_result c;
+  c.tooth1 = cp.tooth1;
+  c.tooth2 = cp.tooth2;
+  c.world = cp.world;
+  c.radius1 = cp.radius1;
+  c.radius2 = cp.radius2;
+  const Pair_contact* pc = nullptr;
+  if (m.pair)
+    for (const Pair_contact& q : m.pair->contacts)
+      if (q.point.tooth1 == cp.tooth1 && q.point.tooth2 == cp.tooth2) pc = &q;
+  if (pc) {
+    c.curvature1 = pc->curvature1;
+    c.curvature2 = pc->curvature2;
+    c.lever1 = pc->lever1;
+    c.lever2 = pc->lever2;
+  } else {
+    c.curvature1 = flank_signed_curvature(t1, Boundary_curve::right_profile, cp.t1);
+    c.curvature2 = flank_signed_curvature(t2, Boundary_curve::right_profile, cp.t2);
+    const Vec2 n = rotate(t1.curve(Boundary_curve::right_profile).left_normal(cp.t1), m.contact.rotation1 - cp.tooth1 * 2 * pi / t1.teeth);
+    c.lever1 = std::abs(cross(cp.world - m.body[0].pose.centre, n));
+    c.lever2 = std::abs(cross(cp.world - m.body[1].pose.centre, n));
+  }
+  const double Lp = t1.curve(Boundary_curve::right_profile).length();
+  for (Vertex_index v : m1.vertices()) {
+    const Boundary_param b = M1.boundary[v];
+    if (b.curve != static_cast<int>(Boundary_curve::right_profile) || b.tooth != cp.tooth1) continue;
+    Pressure_point pp;
+    pp.node = id1[v.idx()];
+    pp.world = {m1.point(v).x(), m1.point(v).y()};
+    pp.s = (b.t - cp.t1) * Lp;
+    const auto it = contact.find(pp.node);
+    pp.pressure = it != contact.end() && it->second.size() >= 4 ? it->second[3] : 0.0;
+    c.pressure.push_back(pp);
+  }
+  if (c.pressure.empty()) throw Error("no flank nodes of gear 1's tooth " + std::to_string(cp.tooth1) + " in the model");
+  std::sort(c.pressure.begin(), c.pressure.end(), [](const Pressure_point& a, const Pressure_point& b) { return a.s < b.s; });
+  for (const auto& p : c.pressure)
+    if (p.pressure > c.p_max) { c.p_max = p.pressure; c.s_at_p_max = p.s; }
+  // Trapezoid over the chords between neighbouring flank nodes.
+  for (std::size_t i = 1; i < c.pressure.size(); ++i)
+    c.normal_force += 0.5 * (c.pressure[i - 1].pressure + c.pressure[i].pressure) * norm(c.pressure[i].world - c.pressure[i - 1].world);
+  c.normal_force *= m.facewidth;
+  if (!(c.p_max > 0)) {
+    c.hertz_note = "no contact pressure on this pair";
+    return c;
+  }
+  double s_lo = 1e300, s_hi = -1e300;
+  for (const auto& p : c.pressure)
+    if (p.pressure > 1e-3 * c.p_max) { s_lo = std::min(s_lo, p.s); s_hi = std::max(s_hi, p.s); }
+  c.width_nodes = s_hi - s_lo;
+  // Semi-ellipse p0 sqrt(1 - ((s - c)/b)^2) by least squares: p0 in closed form, (c, b) searched.
+  {
+    auto err = [&](double cc, double b, double& p0) {
+      double num_ = 0, den = 0;
+      for (const auto& p : c.pressure) {
+        const double u = (p.s - cc) / b, e = u * u < 1 ? std::sqrt(1 - u * u) : 0.0;
+        num_ += e * p.pressure; den += e * e;
+      }
+      p0 = den > 0 ? num_ / den : 0;
+      double s2 = 0;
+      for (const auto& p : c.pressure) {
+        const double u = (p.s - cc) / b, e = u * u < 1 ? std::sqrt(1 - u * u) : 0.0;
+        s2 += (p.pressure - p0 * e) * (p.pressure - p0 * e);
+      }
+      return s2;
+    };
+    double best = 1e300, bc = c.s_at_p_max, bb = std::max(1e-3, 0.5 * c.width_nodes), p0 = c.p_max;
+    double dc = std::max(1e-3, 0.25 * c.width_nodes), db = 0.5 * bb;
+    for (int it = 0; it < 60; ++it) {
+      bool improved = false;
+      for (double cc : {bc - dc, bc, bc + dc})
+        for (double b : {bb - db, bb, bb + db}) {
+          if (b <= 1e-6) continue;
+          double q;
+          const double e = err(cc, b, q);
+          if (e < best) { best = e; bc = cc; bb = b; p0 = q; improved = true; }
+        }
+      if (!improved) { dc *= 0.5; db *= 0.5; }
+    }
+    c.width_fit = 2 * bb;
+    c.p0_fit = p0;
+    c.centre_fit = bc;
+  }
+  // Element size where the flank is loaded.
+  {
+    std::set<std::size_t> loaded;
+    for (const auto& p : c.pressure) if (p.pressure > 1e-3 * c.p_max) loaded.insert(p.node);
+    double sum = 0;
+    int n = 0;
+    for (Face_index f : m1.faces()) {
+      bool touches = false;
+      for (Vertex_index v : quad_vertices(m1, f)) touches = touches || loaded.count(id1[v.idx()]);
+      if (!touches) continue;
+      const std::array<Vec2, 4> q = quad_points(m1, f);
+      double a = 0;
+      for (int i = 0; i < 4; ++i) a += cross(q[i], q[(i + 1) % 4]);
+      sum += std::sqrt(0.5 * std::abs(a));
+      ++n;
+    }
+    c.avg_element_size = n ? sum / n : 0;
+  }
+  // Hertz at the FE force.
+  try {
+    const Elastic_material mat{m.youngs_modulus, m.poisson_ratio};
+    c.hertz = hertz_line_contact(c.normal_force / m.facewidth, c.curvature1, c.curvature2, contact_modulus(mat, mat));
+    c.hertz_applies = true;
+  } catch (const Error& e) {
+    c.hertz_note = e.what();
+  }
+  return c;
+}
 } // namespace
 
+std::size_t primary_contact(const Fe_model& m) {
+  for (std::size_t i = 0; i < m.contact.contacts.size(); ++i)
+    if (m.contact.contacts[i].tooth1 == 0) return i;
+  return 0;
+}
+
 Hertz_result hertz_line_contact(const Fe_model& m) {
-  const Contact_point& cp = m.contact.contacts.front();
+  if (m.contact.contacts.empty()) throw Error("the model has no contact point: Hertz needs one");
+  const Contact_point& cp = m.contact.contacts[primary_contact(m)];
   Hertz_result h;
   const Tooth& t1 = m.body[0].section.tooth;
   const Tooth& t2 = m.body[1].section.tooth;
@@ -65,83 +191,48 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const 
   const auto stress = frd_block(frd, "STRESS");
   const auto forces = frd_block(frd, "FORC");
   const auto id = model_node_ids(m, Dialect::calculix);
-  // Pressure along the contact flank of gear 1's tooth in contact.
-  const Contact_point& cp = m.contact.contacts.front();
   const Mesh& m1 = m.body[0].mesh;
   const Gear_maps M1 = gear_maps(m1, "the results of gear 1");
-  const double Lp = m.body[0].section.tooth.curve(Boundary_curve::right_profile).length();
-  for (Vertex_index v : m1.vertices()) {
-    const Boundary_param b = M1.boundary[v];
-    if (b.curve != static_cast<int>(Boundary_curve::right_profile) || b.tooth != cp.tooth1) continue;
-    Pressure_point pp;
-    pp.node = id[0][v.idx()];
-    pp.world = {m1.point(v).x(), m1.point(v).y()};
-    pp.s = (b.t - cp.t1) * Lp;
-    const auto it = contact.find(pp.node);
-    pp.pressure = it != contact.end() && it->second.size() >= 4 ? it->second[3] : 0.0;
-    r.pressure.push_back(pp);
-  }
-  if (r.pressure.empty()) throw Error("no flank nodes of gear 1's tooth " + std::to_string(cp.tooth1) + " in the model");
-  std::sort(r.pressure.begin(), r.pressure.end(), [](const Pressure_point& a, const Pressure_point& b) { return a.s < b.s; });
-  double s_lo = 1e300, s_hi = -1e300;
-  for (const auto& p : r.pressure) {
-    if (p.pressure > r.p_max) { r.p_max = p.pressure; r.s_at_p_max = p.s; }
-  }
-  if (!(r.p_max > 0)) throw Error("CalculiX reports no contact pressure on gear 1's flank: the contact did not close");
-  for (const auto& p : r.pressure)
-    if (p.pressure > 1e-3 * r.p_max) { s_lo = std::min(s_lo, p.s); s_hi = std::max(s_hi, p.s); }
-  r.width_nodes = s_hi - s_lo;
-  // Semi-ellipse p0 sqrt(1 - ((s - c)/b)^2) by least squares: p0 in closed form, (c, b) searched.
+  r.primary = primary_contact(m);
+  for (std::size_t i = 0; i < m.contact.contacts.size(); ++i) r.contacts.push_back(contact_result(m, i, contact, id[0], M1));
   {
-    auto err = [&](double c, double b, double& p0) {
-      double num_ = 0, den = 0;
-      for (const auto& p : r.pressure) {
-        const double u = (p.s - c) / b, e = u * u < 1 ? std::sqrt(1 - u * u) : 0.0;
-        num_ += e * p.pressure; den += e * e;
-      }
-      p0 = den > 0 ? num_ / den : 0;
-      double s2 = 0;
-      for (const auto& p : r.pressure) {
-        const double u = (p.s - c) / b, e = u * u < 1 ? std::sqrt(1 - u * u) : 0.0;
-        s2 += (p.pressure - p0 * e) * (p.pressure - p0 * e);
-      }
-      return s2;
-    };
-    double best = 1e300, bc = r.s_at_p_max, bb = std::max(1e-3, 0.5 * r.width_nodes), p0 = r.p_max;
-    double dc = std::max(1e-3, 0.25 * r.width_nodes), db = 0.5 * bb;
-    for (int it = 0; it < 60; ++it) {
-      bool improved = false;
-      for (double c : {bc - dc, bc, bc + dc})
-        for (double b : {bb - db, bb, bb + db}) {
-          if (b <= 1e-6) continue;
-          double q;
-          const double e = err(c, b, q);
-          if (e < best) { best = e; bc = c; bb = b; p0 = q; improved = true; }
-        }
-      if (!improved) { dc *= 0.5; db *= 0.5; }
-    }
-    r.width_fit = 2 * bb;
-    r.p0_fit = p0;
-    r.centre_fit = bc;
+    double pm = 0;
+    for (const auto& c : r.contacts) pm = std::max(pm, c.p_max);
+    if (!(pm > 0)) throw Error("CalculiX reports no contact pressure on gear 1's flanks: the contact did not close");
   }
-  // Element size where the flank is loaded.
+  // Shares and the force balance.
   {
-    std::set<std::size_t> loaded;
-    for (const auto& p : r.pressure) if (p.pressure > 1e-3 * r.p_max) loaded.insert(p.node);
-    double sum = 0;
-    int n = 0;
-    for (Face_index f : m1.faces()) {
-      bool touches = false;
-      for (Vertex_index v : quad_vertices(m1, f)) touches = touches || loaded.count(id[0][v.idx()]);
-      const std::array<Vec2, 4> q = quad_points(m1, f);
-      if (!touches) continue;
-      double a = 0;
-      for (int i = 0; i < 4; ++i) a += cross(q[i], q[(i + 1) % 4]);
-      sum += std::sqrt(0.5 * std::abs(a));
-      ++n;
+    Force_balance& fb = r.force_balance;
+    double lever_share = 0;
+    for (const auto& c : r.contacts) fb.normal_load_total += c.normal_force;
+    for (auto& c : r.contacts) {
+      c.share = fb.normal_load_total > 0 ? c.normal_force / fb.normal_load_total : 0.0;
+      lever_share += c.share * c.lever1;
     }
-    r.avg_element_size_contact = n ? sum / n : 0;
+    if (m.force_load) {
+      fb.applied = norm(m.force);
+      fb.from_contacts = fb.normal_load_total;
+      fb.normal_load_expected = fb.applied;
+    } else {
+      fb.applied = m.torque;
+      for (const auto& c : r.contacts) fb.from_contacts += c.normal_force * c.lever1;
+      fb.normal_load_expected = lever_share > 0 ? m.torque / lever_share : 0.0;
+    }
+    fb.relative_error = fb.applied > 0 ? fb.from_contacts / fb.applied - 1.0 : 0.0;
+    fb.ok = std::abs(fb.relative_error) <= fb.tolerance;
   }
+  {
+    const Contact_fe_result& c = r.contacts[r.primary];
+    r.pressure = c.pressure;
+    r.p_max = c.p_max;
+    r.s_at_p_max = c.s_at_p_max;
+    r.width_nodes = c.width_nodes;
+    r.width_fit = c.width_fit;
+    r.p0_fit = c.p0_fit;
+    r.centre_fit = c.centre_fit;
+    r.avg_element_size_contact = c.avg_element_size;
+  }
+  const Contact_point& cp = m.contact.contacts[r.primary];
   // Von Mises at gear 1's nodes.
   r.von_mises_nodes1.assign(m1.number_of_vertices() + m1.number_of_removed_vertices(), 0.0);
   for (Vertex_index v : m1.vertices()) {
