@@ -1,13 +1,97 @@
 #include "gearquad/pipeline.h"
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
+#include "gearquad/hertz.h"
 #include "gearquad/pair_analysis.h"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 namespace gearquad {
 
-namespace { constexpr double pi = 3.14159265358979323846; }
+namespace {
+constexpr double pi = 3.14159265358979323846;
+
+// Flank spacing of a mesh (gear frame) at parameter t of tooth k's right profile: the distance
+// between the two right-profile nodes of that tooth around t (0 when the flank has no nodes there).
+double flank_spacing(const Mesh& mesh, int tooth, double t) {
+  const Gear_maps M = gear_maps(mesh, "the contact refinement");
+  std::vector<std::pair<double, Vec2>> nodes;
+  for (Vertex_index v : mesh.vertices()) {
+    const Boundary_param b = M.boundary[v];
+    if (b.curve == static_cast<int>(Boundary_curve::right_profile) && b.tooth == tooth)
+      nodes.push_back({b.t, {mesh.point(v).x(), mesh.point(v).y()}});
+  }
+  std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 1; i < nodes.size(); ++i)
+    if (nodes[i - 1].first <= t && t <= nodes[i].first) return norm(nodes[i].second - nodes[i - 1].second);
+  return 0.0;
+}
+
+// The automatic contact refinement at one contact (Model_options::contact_elements): Hertz's
+// half-width from the torque's normal load T / lever1 shared equally by the pairs in contact
+// (for the element size) and from the whole load (for the radius, 3 b), target flank element
+// size h = 2 b / contact_elements, and per gear the level ceil(log2(h_base / h)) from the base
+// mesh's flank spacing h_base at the contact (at most 10).
+struct Contact_refinement {
+  int tooth1 = 0, tooth2 = 0;
+  std::array<Vec2, 2> local;          // the contact point in each gear's frame
+  double half_width_shared = 0, half_width_whole = 0, target_size = 0, radius = 0;
+  std::array<double, 2> base_size{};  // flank spacing of each base mesh at the contact, mm
+  std::array<int, 2> level{};
+  bool capped = false;                // the level was limited to 10
+};
+
+std::vector<Contact_refinement> contact_refinement(const Job& job, const std::array<Tooth, 2>& teeth,
+                                                   const Pair_analysis& pair, const Model_options& o) {
+  std::vector<Contact_refinement> out;
+  if (o.contact_elements <= 0 || pair.contacts.empty()) return out;
+  const Elastic_material mat{job.youngs_modulus, job.poisson_ratio};
+  const double e_star = contact_modulus(mat, mat);
+  const double facewidth = job.gears[0].facewidth, torque = job.torque * 1000.0;
+  const int max_level = std::min(10, job.refinement.max_level);
+  std::array<Base_mesh, 2> base;
+  for (int g = 0; g < 2; ++g) {
+    Seeding_options seeding = job.seeding;
+    if (o.nseg > 0) { seeding.nseg = o.nseg; seeding.explicit_divisions = false; }
+    base[g] = make_base_mesh(make_section(teeth[g], job.section_teeth), seeding);
+  }
+  const double n_contacts = static_cast<double>(pair.contacts.size());
+  for (const Pair_contact& pc : pair.contacts) {
+    Contact_refinement cr;
+    cr.tooth1 = pc.point.tooth1;
+    cr.tooth2 = pc.point.tooth2;
+    cr.local = {pc.point.local1, pc.point.local2};
+    const double whole = torque / pc.lever1; // the whole normal load on this pair
+    try {
+      // Size from the load shared equally among the pairs in contact; radius from the whole load.
+      cr.half_width_shared = hertz_line_contact(whole / n_contacts / facewidth, pc.curvature1, pc.curvature2, e_star).half_width;
+      cr.half_width_whole = hertz_line_contact(whole / facewidth, pc.curvature1, pc.curvature2, e_star).half_width;
+    } catch (const Error&) {
+      continue; // conforming or edge contact: no Hertz width to resolve
+    }
+    cr.target_size = 2 * cr.half_width_shared / o.contact_elements;
+    cr.radius = job.model.contact_radius > 0 ? job.model.contact_radius
+                                              : std::max(3.0 * cr.half_width_whole, 4.0 * cr.target_size);
+    for (int g = 0; g < 2; ++g) {
+      const int tooth = g == 0 ? cr.tooth1 : cr.tooth2;
+      cr.base_size[g] = flank_spacing(base[g].mesh, tooth, g == 0 ? pc.point.t1 : pc.point.t2);
+      int level = job.model.contact_level;
+      if (level <= 0)
+        level = cr.base_size[g] > cr.target_size ? static_cast<int>(std::ceil(std::log2(cr.base_size[g] / cr.target_size))) : 0;
+      if (level > max_level) {
+        cr.capped = true;
+        level = max_level;
+      }
+      cr.level[g] = level;
+    }
+    out.push_back(cr);
+  }
+  return out;
+}
+
+} // namespace
 
 std::optional<Contact_result> job_contact(const Job& job, const Tooth& g1, const Tooth& g2) {
   if (job.gears.size() < 2 || !(job.centre_distance > 0.0)) return std::nullopt;
@@ -75,24 +159,46 @@ Fe_model make_pair_model(const Job& job, const Model_options& o) {
   std::optional<Contact_result> contact = Contact_result{pair.rotation1, pair.rotation2, {}};
   for (const Pair_contact& pc : pair.contacts) contact->contacts.push_back(pc.point);
   if (contact->contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
-  // The model's own contact refinement goes on top of the job's areas.
-  Job mj = job;
+  // The model's own contact refinement goes on top of the job's areas: the job's circle at Q when
+  // [model] gives both contact_level and contact_radius, else the automatic one at every contact.
+  Pair_analysis pair_out = pair;
+  std::array<Job, 2> mj{job, job};
   if (job.model.contact_level > 0 && job.model.contact_radius > 0) {
     Area_spec a;
     a.name = "model_contact";
     a.base = Area_spec::Base::contact;
     a.radius = job.model.contact_radius;
     a.level = job.model.contact_level;
-    mj.refinement.areas.push_back(a);
+    for (Job& j : mj) j.refinement.areas.push_back(a);
+  } else if (o.refine && o.method == "proposed") {
+    for (const Contact_refinement& cr : contact_refinement(job, teeth, pair, o)) {
+      for (int g = 0; g < 2; ++g) {
+        if (cr.level[g] <= 0) continue;
+        Area_spec a;
+        a.name = "model_contact_t" + std::to_string(cr.tooth1) + "_" + std::to_string(cr.tooth2);
+        a.base = Area_spec::Base::point;
+        a.centre = cr.local[g];
+        a.radius = cr.radius;
+        a.level = cr.level[g];
+        mj[g].refinement.areas.push_back(a);
+      }
+      if (cr.capped)
+        pair_out.warnings.push_back("the contact of teeth " + std::to_string(cr.tooth1) + "/" + std::to_string(cr.tooth2) +
+                                    " needs more than 10 levels for " + std::to_string(o.contact_elements) +
+                                    " elements across it; refined by 10 (a finer [mesh] nseg resolves it)");
+    }
   }
   std::array<Pair_gear, 2> gears;
+  std::array<std::vector<Refinement_area>, 2> contact_areas;
   for (int g = 0; g < 2; ++g) {
     Run_options ro;
     ro.gear = g + 1;
     ro.nseg = o.nseg;
     ro.refine = o.refine;
     ro.smooth = o.smooth;
-    Mesh_run run = run_mesh(mj, teeth[g], contact, ro);
+    Mesh_run run = run_mesh(mj[g], teeth[g], contact, ro);
+    for (const Refinement_area& a : run.areas)
+      if (a.name.rfind("model_contact", 0) == 0) contact_areas[g].push_back(a);
     gears[g].section = run.base.section;
     if (o.method == "argyris") {
       Argyris_options ao;
@@ -109,7 +215,8 @@ Fe_model make_pair_model(const Job& job, const Model_options& o) {
   data.poisson_ratio = job.poisson_ratio;
   data.facewidth = job.gears[0].facewidth;
   Fe_model m = make_pair_model(std::move(gears[0]), std::move(gears[1]), *contact, data, o);
-  m.pair = pair;
+  m.pair = pair_out;
+  m.contact_areas = std::move(contact_areas);
   return m;
 }
 

@@ -80,6 +80,15 @@ nlohmann::ordered_json model_json(const Fe_model& fm) {
                           {"centre", {fm.body[b].pose.centre.x, fm.body[b].pose.centre.y}}, {"angle_rad", fm.body[b].pose.angle}};
   j["contact"] = contact_json(fm.contact);
   if (fm.pair) j["pair"] = pair_json(*fm.pair);
+  j["contact_elements"] = fm.options.contact_elements;
+  Json cr = Json::object();
+  for (int b = 0; b < 2; ++b) {
+    Json areas = Json::array();
+    for (const Refinement_area& a : fm.contact_areas[b])
+      areas.push_back({{"name", a.name}, {"centre", {a.centre.x, a.centre.y}}, {"radius_mm", a.radius}, {"level", a.level}});
+    cr[fm.body[b].name] = areas;
+  }
+  j["contact_refinement"] = cr;
   return j;
 }
 

@@ -25,6 +25,7 @@
 #include "gearquad/contact.h"
 #include "gearquad/mesh.h"
 #include "gearquad/pair_analysis.h"
+#include "gearquad/refinement_area.h"
 #include "gearquad/section.h"
 
 #include <map>
@@ -44,6 +45,11 @@ struct Model_options {
   // Used by the Job overload (pipeline.h) only:
   int nseg = 0;                     ///< override the job's seeding (0 = the job's)
   bool refine = true, smooth = true;
+  /// Contact resolved automatically: at every contact point, on both gears, a circle whose level
+  /// makes the flank's element size there about 2 b / contact_elements (b Hertz's half-width
+  /// for the pair's estimated load). 0 = none. [model] contact_level / contact_radius override
+  /// the level / the radius; both given: the job's circle only (the earlier behaviour).
+  int contact_elements = 12;
 };
 
 /// One gear as the model takes it: its section and a mesh of it in the gear's own frame (gear
@@ -82,6 +88,9 @@ struct Fe_model {
   Model_options options;
   double overlap_angle = 0;        ///< rad, gear 2 turned into gear 1
   std::optional<Pair_analysis> pair; ///< the pair analysis at the position, when the caller made one
+  /// The model's own contact refinement of each gear (the Job overload: automatic or [model]
+  /// contact_level/contact_radius), gear frame; empty when none.
+  std::array<std::vector<Refinement_area>, 2> contact_areas;
 };
 
 /// Builds the model of a pair from both gears' meshes and the contact analysis at the position
