@@ -204,4 +204,26 @@ TEST_CASE("fe model: CalculiX solves the paper's pair: Hertz, torque balance, co
   CHECK_THAT(r.force_balance.applied, WithinAbs(m.torque, 1e-9));
   CHECK_THAT(r.force_balance.from_contacts, WithinAbs(c.normal_force * c.lever1, 1e-6));
   CHECK(r.force_balance.ok == (std::abs(r.force_balance.relative_error) <= 0.02));
+  // Fields for ParaView, read back with VTK (python3-vtk9) where installed.
+  const std::string dir = gq_test::temp_dir("solve_paper_vtu");
+  std::filesystem::create_directories(dir);
+  double pressure_max[2] = {0, 0}, vm_max[2] = {0, 0};
+  for (int b = 0; b < 2; ++b) {
+    for (double p : r.fields[b].contact_pressure) pressure_max[b] = std::max(pressure_max[b], p);
+    for (double v : r.fields[b].von_mises) vm_max[b] = std::max(vm_max[b], v);
+  }
+  CHECK(pressure_max[0] == r.p_max);
+  CHECK(std::abs(pressure_max[1] / r.p_max - 1.0) < 0.05); // gear 2 takes gear 1's pressure at its nodes
+  // Debian's python3-vtk9 lives with Debian's interpreter, which may not be the first python3.
+  const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  if (std::system((py + " -c 'import vtk' >/dev/null 2>&1").c_str()) != 0) { WARN("python3-vtk9 not installed: .vtu not read back"); return; }
+  for (int b = 0; b < 2; ++b) {
+    const std::string path = dir + "/results_gear" + std::to_string(b + 1) + ".vtu";
+    std::ofstream(path) << results_vtu(m, r, b);
+    char cmd[1024];
+    std::snprintf(cmd, sizeof cmd, "%s %s/../test/read_results_vtu.py '%s' %zu %zu %.17g %.17g", py.c_str(), GEARQUAD_DATA_DIR,
+                  path.c_str(), m.body[b].mesh.number_of_vertices(), m.body[b].mesh.number_of_faces(), vm_max[b], pressure_max[b]);
+    INFO(cmd);
+    CHECK(std::system(cmd) == 0);
+  }
 }

@@ -209,6 +209,8 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
   out.open(out_path(dir, "von_mises.svg")).write(von_mises_svg(fm, res));
   write_vtu(out.open(out_path(dir, "mesh_gear1.vtu")), fm.body[0].mesh, enc);
   write_vtu(out.open(out_path(dir, "mesh_gear2.vtu")), fm.body[1].mesh, enc);
+  out.open(out_path(dir, "results_gear1.vtu")).write(results_vtu(fm, res, 0));
+  out.open(out_path(dir, "results_gear2.vtu")).write(results_vtu(fm, res, 1));
   out.open(out_path(dir, "results.json")).write(r.dump(2) + "\n");
   out.commit();
   P.finish("");

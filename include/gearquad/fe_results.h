@@ -66,6 +66,15 @@ struct Force_balance {
   bool ok = false;
 };
 
+/// One gear's nodal fields from the .frd, indexed by Vertex_index::idx() of the body's mesh
+/// (removed vertices hold zeros). Stresses are CalculiX's nodal (extrapolated, averaged) values.
+struct Body_fields {
+  std::vector<std::array<double, 2>> displacement; ///< ux, uy, mm
+  std::vector<std::array<double, 6>> stress;       ///< xx, yy, zz, xy, yz, zx, MPa
+  std::vector<double> von_mises, max_principal;    ///< MPa; the largest of the three principal stresses
+  std::vector<double> contact_pressure;            ///< MPa on the contact flanks' nodes (gear 2: gear 1's pressure at the nearest point of its loaded flank), 0 elsewhere
+};
+
 struct Fe_results {
   /// Every contact of the model (m.contact.contacts, same order) with its own pressure, force and
   /// Hertz; `primary` is the contact the scalar fields below describe (tooth 0 of gear 1 when it
@@ -85,6 +94,7 @@ struct Fe_results {
   double rotation1 = 0;                 ///< rad, counter-clockwise
   double torque2 = 0;                   ///< N mm, from gear 2's nodal reactions about O2
   std::vector<double> von_mises_nodes1; ///< per node of gear 1 (in vertex order), MPa
+  std::array<Body_fields, 2> fields;    ///< both gears' nodal results
   Hertz_result hertz;                   ///< at the primary contact, with the whole normal load T / lever1 on it
   std::string ccx_log;
 };
@@ -94,6 +104,12 @@ struct Fe_results {
 /// results are incomplete; nothing is returned half-read.
 /// `ccx` chooses the program and its thread count (calculix.h).
 Fe_results solve_with_calculix(const Fe_model& model, const std::string& dir, const Ccx_options& ccx = {});
+
+/// One gear's results as an ASCII VTK unstructured grid (ParaView): point data displacement
+/// (3 components, z = 0), stress (6: xx, yy, zz, xy, yz, zx), von_mises, max_principal,
+/// contact_pressure; cell data the element averages of von_mises and max_principal, tooth and
+/// level. `body` 0 or 1.
+std::string results_vtu(const Fe_model& model, const Fe_results& results, int body);
 
 /// Pictures: pressure along the flank against Hertz (Fig. 14a) and von Mises over gear 1 (Fig. 14b).
 std::string pressure_svg(const Fe_results& r);

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <charconv>
 
 namespace gearquad {
 namespace {
@@ -233,15 +234,59 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const 
     r.avg_element_size_contact = c.avg_element_size;
   }
   const Contact_point& cp = m.contact.contacts[r.primary];
-  // Von Mises at gear 1's nodes.
-  r.von_mises_nodes1.assign(m1.number_of_vertices() + m1.number_of_removed_vertices(), 0.0);
-  for (Vertex_index v : m1.vertices()) {
-    const auto it = stress.find(id[0][v.idx()]);
-    if (it == stress.end() || it->second.size() < 4) continue;
-    const auto& s = it->second;
-    const double vm = std::sqrt(0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) + (s[2] - s[0]) * (s[2] - s[0])) +
-                                3 * s[3] * s[3]);
-    r.von_mises_nodes1[v.idx()] = vm;
+  // Both gears' nodal fields; von Mises at gear 1's nodes.
+  const auto disp = frd_block(frd, "DISP");
+  for (int b = 0; b < 2; ++b) {
+    const Mesh& mb = m.body[b].mesh;
+    Body_fields& F = r.fields[b];
+    const std::size_t n = mb.number_of_vertices() + mb.number_of_removed_vertices();
+    F.displacement.assign(n, {0.0, 0.0});
+    F.stress.assign(n, {0, 0, 0, 0, 0, 0});
+    F.von_mises.assign(n, 0.0);
+    F.max_principal.assign(n, 0.0);
+    F.contact_pressure.assign(n, 0.0);
+    for (Vertex_index v : mb.vertices()) {
+      const std::size_t node = id[b][v.idx()];
+      if (const auto it = disp.find(node); it != disp.end() && it->second.size() >= 2) F.displacement[v.idx()] = {it->second[0], it->second[1]};
+      const auto it = stress.find(node);
+      if (it == stress.end() || it->second.size() < 4) continue;
+      const auto& s = it->second;
+      for (std::size_t k = 0; k < 6 && k < s.size(); ++k) F.stress[v.idx()][k] = s[k];
+      const double yz = s.size() > 4 ? s[4] : 0.0, zx = s.size() > 5 ? s[5] : 0.0;
+      F.von_mises[v.idx()] = std::sqrt(0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) + (s[2] - s[0]) * (s[2] - s[0])) +
+                                       3 * (s[3] * s[3] + yz * yz + zx * zx));
+      // Plane strain: the in-plane principal stresses and szz (yz, zx vanish).
+      const double c = 0.5 * (s[0] + s[1]), rr = std::hypot(0.5 * (s[0] - s[1]), s[3]);
+      F.max_principal[v.idx()] = std::max(c + rr, s[2]);
+    }
+  }
+  r.von_mises_nodes1 = r.fields[0].von_mises;
+  // Contact pressure: gear 1's flank nodes (CalculiX's slave side); gear 2's flank nodes take
+  // gear 1's pressure at the nearest point of that contact's flank polyline.
+  {
+    const Mesh& m2 = m.body[1].mesh;
+    const Gear_maps M2 = gear_maps(m2, "the results of gear 2");
+    for (const Contact_fe_result& c : r.contacts) {
+      for (const auto& p : c.pressure)
+        for (Vertex_index v : m1.vertices())
+          if (id[0][v.idx()] == p.node) { r.fields[0].contact_pressure[v.idx()] = p.pressure; break; }
+      for (Vertex_index v : m2.vertices()) {
+        const Boundary_param b = M2.boundary[v];
+        if (b.curve != static_cast<int>(Boundary_curve::right_profile) || b.tooth != c.tooth2) continue;
+        const Vec2 q{m2.point(v).x(), m2.point(v).y()};
+        double best = 1e300, value = 0;
+        for (std::size_t i = 1; i < c.pressure.size(); ++i) {
+          const Vec2 a = c.pressure[i - 1].world, d = c.pressure[i].world - a;
+          const double L2 = dot(d, d), u = L2 > 0 ? std::clamp(dot(q - a, d) / L2, 0.0, 1.0) : 0.0;
+          const double dist = norm(q - (a + u * d));
+          if (dist < best && dist < std::sqrt(L2) + 2 * m.options.overlap) {
+            best = dist;
+            value = (1 - u) * c.pressure[i - 1].pressure + u * c.pressure[i].pressure;
+          }
+        }
+        r.fields[1].contact_pressure[v.idx()] = value;
+      }
+    }
   }
   // Regions: within 1 mm of the contact point; within 1.5 mm of the ISO fillet points.
   const Section& s1 = m.body[0].section;
@@ -277,6 +322,77 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const 
     if (it != refs.end()) r.rotation1 = it->second.at(0);
   }
   return r;
+}
+
+} // namespace gearquad
+
+namespace gearquad {
+
+std::string results_vtu(const Fe_model& m, const Fe_results& r, int body) {
+  if (body < 0 || body > 1) throw Error("results_vtu: body must be 0 or 1");
+  const Mesh& mesh = m.body[body].mesh;
+  const Body_fields& F = r.fields[body];
+  const std::size_t nv = mesh.number_of_vertices() + mesh.number_of_removed_vertices();
+  if (F.von_mises.size() != nv) throw Error("results_vtu: no results for " + m.body[body].name);
+  const Gear_maps M = gear_maps(mesh, "results_vtu");
+  std::vector<std::size_t> index(nv, 0);
+  std::size_t k = 0;
+  for (Vertex_index v : mesh.vertices()) index[v.idx()] = k++;
+  std::string o;
+  o.reserve(200 * nv);
+  char b[160];
+  auto num = [&](double x) {
+    const auto res = std::to_chars(b, b + sizeof b, x);
+    o.append(b, res.ptr);
+  };
+  o += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  o += "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" + std::to_string(mesh.number_of_vertices()) + "\" NumberOfCells=\"" +
+       std::to_string(mesh.number_of_faces()) + "\">\n";
+  o += "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (Vertex_index v : mesh.vertices()) { num(mesh.point(v).x()); o += ' '; num(mesh.point(v).y()); o += " 0\n"; }
+  o += "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (Face_index f : mesh.faces()) {
+    for (Vertex_index v : quad_vertices(mesh, f)) o += std::to_string(index[v.idx()]) + ' ';
+    o += '\n';
+  }
+  o += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 1; i <= mesh.number_of_faces(); ++i) o += std::to_string(4 * i) + '\n';
+  o += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < mesh.number_of_faces(); ++i) o += "9\n";
+  o += "</DataArray>\n</Cells>\n<PointData Scalars=\"von_mises\" Vectors=\"displacement\">\n";
+  o += "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (Vertex_index v : mesh.vertices()) { num(F.displacement[v.idx()][0]); o += ' '; num(F.displacement[v.idx()][1]); o += " 0\n"; }
+  o += "</DataArray>\n<DataArray type=\"Float64\" Name=\"stress\" NumberOfComponents=\"6\" "
+       "ComponentName0=\"xx\" ComponentName1=\"yy\" ComponentName2=\"zz\" ComponentName3=\"xy\" ComponentName4=\"yz\" ComponentName5=\"zx\" format=\"ascii\">\n";
+  for (Vertex_index v : mesh.vertices()) {
+    for (int c = 0; c < 6; ++c) { num(F.stress[v.idx()][c]); o += c < 5 ? ' ' : '\n'; }
+  }
+  auto scalar_points = [&](const char* name, const std::vector<double>& x) {
+    o += std::string("</DataArray>\n<DataArray type=\"Float64\" Name=\"") + name + "\" format=\"ascii\">\n";
+    for (Vertex_index v : mesh.vertices()) { num(x[v.idx()]); o += '\n'; }
+  };
+  scalar_points("von_mises", F.von_mises);
+  scalar_points("max_principal", F.max_principal);
+  scalar_points("contact_pressure", F.contact_pressure);
+  o += "</DataArray>\n</PointData>\n<CellData Scalars=\"von_mises\">\n";
+  auto scalar_cells = [&](const char* name, const std::vector<double>& x) {
+    o += std::string("<DataArray type=\"Float64\" Name=\"") + name + "\" format=\"ascii\">\n";
+    for (Face_index f : mesh.faces()) {
+      double s = 0;
+      for (Vertex_index v : quad_vertices(mesh, f)) s += 0.25 * x[v.idx()];
+      num(s);
+      o += '\n';
+    }
+    o += "</DataArray>\n";
+  };
+  scalar_cells("von_mises", F.von_mises);
+  scalar_cells("max_principal", F.max_principal);
+  o += "<DataArray type=\"Int32\" Name=\"tooth\" format=\"ascii\">\n";
+  for (Face_index f : mesh.faces()) o += std::to_string(M.tooth[f]) + '\n';
+  o += "</DataArray>\n<DataArray type=\"Int32\" Name=\"level\" format=\"ascii\">\n";
+  for (Face_index f : mesh.faces()) o += std::to_string(M.level[f]) + '\n';
+  o += "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  return o;
 }
 
 } // namespace gearquad
