@@ -191,7 +191,9 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
   if (!fb.ok)
     std::cerr << "gearquad: warning: the integrated contact pressure transmits " << fb.from_contacts << " N mm against the applied "
               << fb.applied << " N mm (" << 100 * fb.relative_error << " %, tolerance " << 100 * fb.tolerance
-              << " %): the contact is not resolved; refine it ([model] contact_elements, contact_level) and solve again\n";
+              << " %): the contact may not be resolved (the integral of CalculiX's nodal pressure reads 1.5-2.5 % high on resolved "
+                 "contacts, far more on coarse ones): check contacts[].elements_across_width, refine with [model] contact_level "
+                 "and solve again\n";
   r["root_stress_iso6336"] = root_stress_json(fm, h);
   const int z1 = fm.body[0].section.tooth.teeth, z2 = fm.body[1].section.tooth.teeth;
   r["rotation_O1_rad"] = res.rotation1;
