@@ -4,6 +4,7 @@
 #include "gearquad/fe_model.h"
 #include "gearquad/pipeline.h"
 #include "gearquad/fe_results.h"
+#include "gearquad/pair_analysis.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -204,6 +205,21 @@ TEST_CASE("fe model: CalculiX solves the paper's pair: Hertz, torque balance, co
   CHECK_THAT(r.force_balance.applied, WithinAbs(m.torque, 1e-9));
   CHECK_THAT(r.force_balance.from_contacts, WithinAbs(c.normal_force * c.lever1, 1e-6));
   CHECK(r.force_balance.ok == (std::abs(r.force_balance.relative_error) <= 0.02));
+  // Fillet stresses from the tagged fillet curves: the loaded (right) fillet in tension, beside
+  // ISO 6336-3 method B for the same load (measured: 276.7 MPa against 271.0, +2.1 %); the other
+  // in compression; the von Mises figure the same as the 1.5 mm region's (its maximum lies on the curve).
+  const Fillet_stress* loaded = nullptr;
+  const Fillet_stress* other = nullptr;
+  for (const Fillet_stress& f : r.fillets)
+    if (f.gear == 1 && f.tooth == 0) (f.curve == Boundary_curve::right_fillet ? loaded : other) = &f;
+  REQUIRE(loaded);
+  REQUIRE(other);
+  const Iso6336_root_stress iso = iso6336_root_stress(m.body[0].section.tooth, right_flank, m.contact.contacts[r.primary].t1,
+                                                      r.hertz.normal_load, m.facewidth);
+  INFO("fillet max principal " << loaded->max_principal << " ISO sigma_F0 " << iso.sigma_F0);
+  CHECK(std::abs(loaded->max_principal / iso.sigma_F0 - 1.0) < 0.10);
+  CHECK(other->max_principal < 0.1 * loaded->max_principal);
+  CHECK_THAT(loaded->von_mises, WithinAbs(r.von_mises_fillet[0], 1e-9 * r.von_mises_fillet[0]));
   // Fields for ParaView, read back with VTK (python3-vtk9) where installed.
   const std::string dir = gq_test::temp_dir("solve_paper_vtu");
   std::filesystem::create_directories(dir);

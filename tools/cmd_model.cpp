@@ -195,6 +195,15 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
                  "contacts, far more on coarse ones): check contacts[].elements_across_width, refine with [model] contact_level "
                  "and solve again\n";
   r["root_stress_iso6336"] = root_stress_json(fm, h);
+  {
+    Json fl = Json::array();
+    for (const Fillet_stress& f : res.fillets)
+      fl.push_back({{"gear", f.gear}, {"tooth", f.tooth}, {"fillet", f.curve == Boundary_curve::right_fillet ? "right (loaded)" : "left"},
+                    {"nodes", f.nodes}, {"max_principal_MPa", f.max_principal},
+                    {"max_principal_at", {f.max_principal_at.x, f.max_principal_at.y}}, {"von_mises_MPa", f.von_mises},
+                    {"von_mises_at", {f.von_mises_at.x, f.von_mises_at.y}}});
+    r["fillet_stress"] = fl;
+  }
   const int z1 = fm.body[0].section.tooth.teeth, z2 = fm.body[1].section.tooth.teeth;
   r["rotation_O1_rad"] = res.rotation1;
   r["torque_balance"] = {{"torque_O2_Nmm", res.torque2}, {"expected_Nmm", fm.torque * z2 / z1},

@@ -75,6 +75,16 @@ struct Body_fields {
   std::vector<double> contact_pressure;            ///< MPa on the contact flanks' nodes (gear 2: gear 1's pressure at the nearest point of its loaded flank), 0 elsewhere
 };
 
+/// Stress on one tagged fillet curve of one tooth (the nodes of that boundary curve, from the
+/// end of the profile to the rim side).
+struct Fillet_stress {
+  int gear = 1, tooth = 0;
+  Boundary_curve curve = Boundary_curve::right_fillet;
+  double max_principal = 0, von_mises = 0;   ///< MPa, the largest over the curve's nodes
+  Vec2 max_principal_at, von_mises_at;       ///< world, mm
+  std::size_t nodes = 0;
+};
+
 struct Fe_results {
   /// Every contact of the model (m.contact.contacts, same order) with its own pressure, force and
   /// Hertz; `primary` is the contact the scalar fields below describe (tooth 0 of gear 1 when it
@@ -95,6 +105,9 @@ struct Fe_results {
   double torque2 = 0;                   ///< N mm, from gear 2's nodal reactions about O2
   std::vector<double> von_mises_nodes1; ///< per node of gear 1 (in vertex order), MPa
   std::array<Body_fields, 2> fields;    ///< both gears' nodal results
+  /// Both fillets of every tooth in contact on both gears (gear 1's teeth, then gear 2's), from
+  /// the fillet curves' own nodes.
+  std::vector<Fillet_stress> fillets;
   Hertz_result hertz;                   ///< at the primary contact, with the whole normal load T / lever1 on it
   std::string ccx_log;
 };

@@ -261,6 +261,32 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const 
     }
   }
   r.von_mises_nodes1 = r.fields[0].von_mises;
+  // Both fillets of every tooth in contact, from the tagged fillet curves' nodes.
+  for (int b = 0; b < 2; ++b) {
+    const Mesh& mb = m.body[b].mesh;
+    const Gear_maps Mb = gear_maps(mb, "the fillet stresses");
+    std::set<int> teeth;
+    for (const auto& c : m.contact.contacts) teeth.insert(b == 0 ? c.tooth1 : c.tooth2);
+    for (int tooth : teeth)
+      for (Boundary_curve curve : {Boundary_curve::right_fillet, Boundary_curve::left_fillet}) {
+        Fillet_stress fs;
+        fs.gear = b + 1;
+        fs.tooth = tooth;
+        fs.curve = curve;
+        bool first = true;
+        for (Vertex_index v : mb.vertices()) {
+          const Boundary_param bp = Mb.boundary[v];
+          if (bp.curve != static_cast<int>(curve) || bp.tooth != tooth) continue;
+          const Vec2 p{mb.point(v).x(), mb.point(v).y()};
+          const double sp = r.fields[b].max_principal[v.idx()], vm = r.fields[b].von_mises[v.idx()];
+          if (first || sp > fs.max_principal) { fs.max_principal = sp; fs.max_principal_at = p; }
+          if (first || vm > fs.von_mises) { fs.von_mises = vm; fs.von_mises_at = p; }
+          first = false;
+          ++fs.nodes;
+        }
+        if (fs.nodes) r.fillets.push_back(fs);
+      }
+  }
   // Contact pressure: gear 1's flank nodes (CalculiX's slave side); gear 2's flank nodes take
   // gear 1's pressure at the nearest point of that contact's flank polyline.
   {
