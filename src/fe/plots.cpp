@@ -51,8 +51,8 @@ std::string pressure_panel(const Contact_fe_result& c, bool primary, double top)
     o += buf;
   }
   std::snprintf(buf, sizeof buf,
-                "<text x=\"%g\" y=\"%g\" font-size=\"13\" font-family=\"sans-serif\">teeth %d / %d%s: %.0f N (%.0f %%); FE (points) max %.0f MPa, width %.3f mm; "
-                "Hertz at the FE force (line): %s</text>\n",
+                "<text x=\"%g\" y=\"%g\" font-size=\"12\" font-family=\"sans-serif\">teeth %d/%d%s: %.0f N (%.0f %%); FE (points) %.0f MPa, %.3f mm; "
+                "Hertz at FE force (line): %s</text>\n",
                 x0, top + 28, c.tooth1, c.tooth2, primary ? " (primary)" : "", c.normal_force, 100 * c.share, c.p_max, c.width_fit,
                 c.hertz_applies ? (std::to_string(static_cast<long>(std::lround(c.hertz.p_max))) + " MPa, " +
                                    std::to_string(2 * c.hertz.half_width).substr(0, 5) + " mm").c_str()
