@@ -68,7 +68,7 @@ std::string pressure_svg(const Fe_results& r) {
   const double panel = 400;
   const std::size_t n = std::max<std::size_t>(1, r.contacts.size());
   char head[200];
-  std::snprintf(head, sizeof head, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"760\" height=\"%g\">\n",
+  std::snprintf(head, sizeof head, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"830\" height=\"%g\">\n",
                 panel * n + 20);
   std::string o = head;
   o += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
