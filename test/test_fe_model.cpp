@@ -4,6 +4,7 @@
 #include "gearquad/fe_model.h"
 #include "gearquad/pipeline.h"
 #include "gearquad/fe_results.h"
+#include "gearquad/pair_analysis.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -190,4 +191,55 @@ TEST_CASE("fe model: CalculiX solves the paper's pair: Hertz, torque balance, co
   CHECK(r.rotation1 < 0); // gear 1 turns clockwise under its load
   CHECK(r.von_mises_contact > 0.4 * r.hertz.p_max);
   CHECK(r.von_mises_contact_depth > 0.0);
+  // Results per contact: one pair at the pitch point, carrying the whole load; the integrated
+  // pressure transmits the torque (2.3 % high at this spacing: 9 flank nodes across the contact).
+  REQUIRE(r.contacts.size() == m.contact.contacts.size());
+  const Contact_fe_result& c = r.contacts.at(r.primary);
+  CHECK(c.tooth1 == 0);
+  CHECK_THAT(c.share, WithinAbs(1.0, 1e-12));
+  CHECK(c.p_max == r.p_max);
+  REQUIRE(c.hertz_applies);
+  CHECK(std::abs(c.normal_force / r.hertz.normal_load - 1.0) < 0.03);
+  CHECK(std::abs(c.hertz.p_max / r.hertz.p_max - 1.0) < 0.015); // Hertz at the FE force: sqrt of the force ratio
+  CHECK(std::abs(r.force_balance.relative_error) < 0.03);
+  CHECK_THAT(r.force_balance.applied, WithinAbs(m.torque, 1e-9));
+  CHECK_THAT(r.force_balance.from_contacts, WithinAbs(c.normal_force * c.lever1, 1e-6));
+  CHECK(r.force_balance.ok == (std::abs(r.force_balance.relative_error) <= 0.02));
+  // Fillet stresses from the tagged fillet curves: the loaded (right) fillet in tension, beside
+  // ISO 6336-3 method B for the same load (measured: 276.7 MPa against 271.0, +2.1 %); the other
+  // in compression; the von Mises figure the same as the 1.5 mm region's (its maximum lies on the curve).
+  const Fillet_stress* loaded = nullptr;
+  const Fillet_stress* other = nullptr;
+  for (const Fillet_stress& f : r.fillets)
+    if (f.gear == 1 && f.tooth == 0) (f.curve == Boundary_curve::right_fillet ? loaded : other) = &f;
+  REQUIRE(loaded);
+  REQUIRE(other);
+  const Iso6336_root_stress iso = iso6336_root_stress(m.body[0].section.tooth, right_flank, m.contact.contacts[r.primary].t1,
+                                                      r.hertz.normal_load, m.facewidth);
+  INFO("fillet max principal " << loaded->max_principal << " ISO sigma_F0 " << iso.sigma_F0);
+  CHECK(std::abs(loaded->max_principal / iso.sigma_F0 - 1.0) < 0.10);
+  CHECK(other->max_principal < 0.1 * loaded->max_principal);
+  CHECK_THAT(loaded->von_mises, WithinAbs(r.von_mises_fillet[0], 1e-9 * r.von_mises_fillet[0]));
+  // Fields for ParaView, read back with VTK (python3-vtk9) where installed.
+  const std::string dir = gq_test::temp_dir("solve_paper_vtu");
+  std::filesystem::create_directories(dir);
+  double pressure_max[2] = {0, 0}, vm_max[2] = {0, 0};
+  for (int b = 0; b < 2; ++b) {
+    for (double p : r.fields[b].contact_pressure) pressure_max[b] = std::max(pressure_max[b], p);
+    for (double v : r.fields[b].von_mises) vm_max[b] = std::max(vm_max[b], v);
+  }
+  CHECK(pressure_max[0] == r.p_max);
+  CHECK(std::abs(pressure_max[1] / r.p_max - 1.0) < 0.05); // gear 2 takes gear 1's pressure at its nodes
+  // Debian's python3-vtk9 lives with Debian's interpreter, which may not be the first python3.
+  const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  if (std::system((py + " -c 'import vtk' >/dev/null 2>&1").c_str()) != 0) { WARN("python3-vtk9 not installed: .vtu not read back"); return; }
+  for (int b = 0; b < 2; ++b) {
+    const std::string path = dir + "/results_gear" + std::to_string(b + 1) + ".vtu";
+    std::ofstream(path) << results_vtu(m, r, b);
+    char cmd[1024];
+    std::snprintf(cmd, sizeof cmd, "%s %s/../test/read_results_vtu.py '%s' %zu %zu %.17g %.17g", py.c_str(), GEARQUAD_DATA_DIR,
+                  path.c_str(), m.body[b].mesh.number_of_vertices(), m.body[b].mesh.number_of_faces(), vm_max[b], pressure_max[b]);
+    INFO(cmd);
+    CHECK(std::system(cmd) == 0);
+  }
 }
