@@ -422,6 +422,7 @@ void check_job(const Job& job) {
   check_number(m.friction, "model.friction", at_least_zero(10.0, ""));
   check_number(m.contact_radius, "model.contact_radius", at_least_zero(max_length, "mm"));
   check_int(m.contact_level, "model.contact_level", 0, max_area_level, level_why);
+  check_int(m.contact_elements, "model.contact_elements", 0, 100, "elements across the contact width; 0 turns it off");
 }
 
 Job read_job(const std::string& path) {
@@ -484,13 +485,15 @@ Job read_job(const std::string& path) {
     if (const auto* m = find_key(root, "mesh")) read_mesh(*m, job.seeding);
     if (const auto* r = find_key(root, "refinement")) read_refinement(*r, job.refinement);
     if (const auto* md = find_key(root, "model")) {
-      check_keys(*md, "model", {"penalty", "overlap", "friction", "contact_radius", "contact_level"});
+      check_keys(*md, "model", {"penalty", "overlap", "friction", "contact_radius", "contact_level", "contact_elements"});
       get(*md, "model", "penalty", job.model.penalty, positive(1e15, "MPa/mm"));
       get(*md, "model", "overlap", job.model.overlap, at_least_zero(1.0, "mm"),
           "the initial interference of the flanks, a fraction of the contact width");
       get(*md, "model", "friction", job.model.friction, at_least_zero(10.0, ""));
       get(*md, "model", "contact_radius", job.model.contact_radius, at_least_zero(max_length, "mm"));
       get(*md, "model", "contact_level", job.model.contact_level, 0, max_area_level, level_why);
+      get(*md, "model", "contact_elements", job.model.contact_elements, 0, 100,
+          "elements across the contact width; 0 turns it off");
     }
     if (const auto* sm = find_key(root, "smoothing")) {
       check_keys(*sm, "smoothing", {"sweeps", "tolerance", "boundary"});

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <functional>
 #include <limits>
 
@@ -256,4 +257,25 @@ TEST_CASE("job: errors building a tooth name its gear", "[job]") {
   CHECK_NOTHROW(make_tooth(j, 2));
   const Job p = read_job(write_job("gears_csv", "[gear1]\nmodule = 2\nteeth = 30\n[gear2]\nprofile_csv = 'none.csv'\nteeth = 30\n"));
   CHECK_THROWS_WITH(make_tooth(p, 2), Catch::StartsWith("gear 2: cannot open profile file"));
+}
+
+TEST_CASE("job: model.contact_elements is read and range-checked", "[job]") {
+  const std::string dir = gq_test::temp_dir("job_contact_elements");
+  const std::string base = std::string(GEARQUAD_DATA_DIR) + "/paper_pair.toml";
+  std::ifstream in(base);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const auto at = text.find("[model]");
+  REQUIRE(at != std::string::npos);
+  auto with = [&](const std::string& line) {
+    std::string t = text;
+    t.insert(t.find('\n', at) + 1, line + "\n");
+    const std::string p = dir + "/job.toml";
+    std::ofstream(p) << t;
+    return p;
+  };
+  CHECK(read_job(with("contact_elements = 20")).model.contact_elements == 20);
+  CHECK(read_job(base).model.contact_elements == 12);
+  CHECK_THROWS_WITH(read_job(with("contact_elements = 1000")), Catch::Contains("model.contact_elements"));
 }

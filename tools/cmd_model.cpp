@@ -42,6 +42,7 @@ Model_options model_options(const Job& job, const std::string& method, double pe
   mo.penalty = penalty > 0 ? penalty : job.model.penalty;
   mo.friction = friction >= 0 ? friction : job.model.friction;
   mo.overlap = job.model.overlap;
+  mo.contact_elements = job.model.contact_elements;
   mo.nseg = nseg;
   return mo;
 }

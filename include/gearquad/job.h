@@ -37,6 +37,9 @@ struct Model_spec {
   /// elements across its width for a converged penalty pressure.
   double contact_radius = 0.0;
   int contact_level = 0;
+  /// Elements across the Hertz contact width for the automatic contact refinement (0 = off;
+  /// contact_level / contact_radius override its level / radius).
+  int contact_elements = 12;
 };
 
 struct Job {
