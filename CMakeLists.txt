@@ -33,7 +33,8 @@ add_library(gearquad
   src/geometry.cpp
   src/profile_csv.cpp
   src/section.cpp
-  src/job.cpp
+  src/job/read.cpp
+  src/job/check.cpp
   src/decomposition.cpp
   src/seeds.cpp
   src/mesh.cpp
