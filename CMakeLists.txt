@@ -49,7 +49,9 @@ add_library(gearquad
   src/refinement/transitions.cpp
   src/refinement/assembly.cpp
   src/contact.cpp
-  src/hertz.cpp src/pair_analysis.cpp
+  src/hertz.cpp
+  src/pair/analysis.cpp
+  src/pair/iso6336.cpp
   src/auto_areas.cpp
   src/pipeline.cpp
   src/quality.cpp
