@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --with-solver
 ./build/gearquad geometry data/paper_pair.toml -o out/paper_pair/geometry
-./build/gearquad mesh data/paper_pair.toml -o out/paper_pair/mesh
+./build/gearquad mesh data/paper_pair.toml --compare argyris -o out/paper_pair/mesh
 ./build/gearquad mesh data/paper_pair.toml --teeth 1 -o out/paper_pair/mesh_one_tooth
 ./build/gearquad mesh data/paper_pair.toml --teeth 1 --no-smooth -o out/paper_pair/mesh_one_tooth_unsmoothed
 ./build/gearquad mesh data/paper_pair.toml --method argyris -o out/paper_pair/mesh_argyris
