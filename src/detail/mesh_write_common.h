@@ -61,4 +61,15 @@ struct Bbox {
   }
 };
 
+/// What a writer writes to a Sink, as a string (the sink flushes when it goes).
+template <class Write>
+std::string written_to_string(Write&& write) {
+  std::string out;
+  {
+    String_sink s(out);
+    write(s);
+  }
+  return out;
+}
+
 } // namespace gearquad::detail

@@ -143,12 +143,7 @@ void write_svg(Sink& s, const Mesh& m, const Svg_options& opt) {
 }
 
 std::string mesh_svg(const Mesh& m, const Svg_options& opt) {
-  std::string out;
-  {
-    String_sink s(out);
-    write_svg(s, m, opt);
-  }
-  return out;
+  return written_to_string([&](Sink& s) { write_svg(s, m, opt); });
 }
 
 

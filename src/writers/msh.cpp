@@ -184,12 +184,7 @@ void write_msh(Sink& s, const Mesh& m, bool binary) {
 }
 
 std::string mesh_msh(const Mesh& m, bool binary) {
-  std::string out;
-  {
-    String_sink s(out);
-    write_msh(s, m, binary);
-  }
-  return out;
+  return written_to_string([&](Sink& s) { write_msh(s, m, binary); });
 }
 
 } // namespace gearquad

@@ -222,12 +222,7 @@ void write_vtu(Sink& s, const Mesh& m, Vtu_encoding enc) {
 }
 
 std::string mesh_vtu(const Mesh& m, Vtu_encoding enc) {
-  std::string out;
-  {
-    String_sink s(out);
-    write_vtu(s, m, enc);
-  }
-  return out;
+  return written_to_string([&](Sink& s) { write_vtu(s, m, enc); });
 }
 
 } // namespace gearquad
