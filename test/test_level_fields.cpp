@@ -49,6 +49,15 @@ Vec2 pitch_point_of(const Base_mesh& b) {
   return c.point(gq_test::t_at_radius(c, 0.5 * b.section.tooth.module * b.section.tooth.teeth));
 }
 
+// A circle of radius r at the pitch point of tooth 0.
+Refinement_area pitch_area(const Base_mesh& b, double r, int level) {
+  Refinement_area a;
+  a.centre = pitch_point_of(b);
+  a.radius = r;
+  a.level = level;
+  return a;
+}
+
 } // namespace
 
 TEST_CASE("level fields: CGAL Circle_2 and Polygon_2 areas refine as the plain areas do", "[refinement][fields]") {
@@ -109,10 +118,7 @@ TEST_CASE("level fields: a callback field and max_of refine where they say, vali
   CHECK(outside > 0);
   CHECK(max_level(r.mesh) == 2);
   // The same as areas: a circle as a field gives the area's mesh.
-  Refinement_area a;
-  a.centre = pitch_point_of(base);
-  a.radius = 1.0;
-  a.level = 2;
+  const Refinement_area a = pitch_area(base, 1.0, 2);
   Refinement_options by_area, by_field;
   by_area.areas = {a};
   by_field.fields = {level_field(a)};
@@ -139,12 +145,8 @@ TEST_CASE("level fields: a field above max_level or an empty field is an error",
 TEST_CASE("level fields: levels accumulate when a refined mesh is refined again", "[refinement][fields]") {
   for (const auto& gear : {gq_test::paper_gear(), gq_test::asymmetric_gear()}) {
     const Base_mesh base = base_of(gear, 3, 2);
-    Refinement_area a;
-    a.centre = pitch_point_of(base);
-    a.radius = 0.6;
-    a.level = 2;
     Refinement_options o;
-    o.areas = {a};
+    o.areas = {pitch_area(base, 0.6, 2)};
     const Refined_mesh once = refine_locally(base, o);
     REQUIRE(max_level(once.mesh) == 2);
     // The same area again asks for nothing more.
@@ -168,12 +170,8 @@ TEST_CASE("level fields: refinement leaves its input mesh as it was and refuses 
   const Base_mesh base = base_of(gq_test::paper_gear(), 1, 2);
   const auto properties_before = base.mesh.properties<Face_index>().size();
   const std::size_t faces_before = base.mesh.number_of_faces();
-  Refinement_area a;
-  a.centre = pitch_point_of(base);
-  a.radius = 1.0;
-  a.level = 2;
   Refinement_options o;
-  o.areas = {a};
+  o.areas = {pitch_area(base, 1.0, 2)};
   (void)refine_locally(base, o);
   CHECK(base.mesh.properties<Face_index>().size() == properties_before);
   CHECK(base.mesh.number_of_faces() == faces_before);
