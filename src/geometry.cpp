@@ -23,32 +23,57 @@ std::pair<int, int> first_crossing(const std::vector<Vec2>& a, const std::vector
   return {-1, -1};
 }
 
-std::pair<int, int> first_self_crossing(const std::vector<Vec2>& poly) {
-  std::vector<Point_2> pts;
-  pts.reserve(poly.size());
-  for (const auto& p : poly) pts.push_back(to_cgal(p));
-  if (CGAL::is_simple_2(pts.begin(), pts.end(), K())) return {-1, -1};
-  // Not simple: find the first offending pair for the message (rare path, quadratic is fine).
-  const std::size_t n = pts.size();
+// The first pair (i, j), i < j, of crossing edges of the closed loop (edge i runs from loop[i]
+// to loop[i + 1]; (i, i) for a zero-length edge), in the order of a scan over i then j, or
+// {-1, -1} when the loop is simple. Adjacent edges count only when they fold back onto each
+// other (collinear, the other ends on the same side of the shared vertex).
+// The candidates come from a sweep over x, not a scan of all pairs: a profile of 10^5 points
+// would take hours.
+std::pair<int, int> first_self_crossing(const std::vector<Vec2>& loop) {
+  const std::size_t n = loop.size();
+  std::vector<Point_2> p;
+  p.reserve(n);
+  for (const auto& v : loop) p.push_back(to_cgal(v));
+  if (CGAL::is_simple_2(p.begin(), p.end(), K())) return {-1, -1};
+  auto folds = [&](const Point_2& a, const Point_2& c, const Point_2& b) { // edges a-c and c-b
+    return CGAL::collinear(a, c, b) && CGAL::angle(a, c, b) == CGAL::ACUTE;
+  };
+  auto cross = [&](std::size_t i, std::size_t j) { // i < j
+    if (j == i + 1) return folds(p[i], p[j], p[(j + 1) % n]);
+    if (i == 0 && j == n - 1) return folds(p[1], p[0], p[n - 1]);
+    return CGAL::do_intersect(Segment_2(p[i], p[(i + 1) % n]), Segment_2(p[j], p[(j + 1) % n]));
+  };
+  // Best (first in scan order) pair so far; a zero-length edge i comes before any (i, j).
+  std::pair<std::size_t, std::size_t> best{n, n};
+  auto offer = [&](std::size_t i, std::size_t j) {
+    if (i < best.first || (i == best.first && j < best.second)) best = {i, j};
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    if (p[i] == p[(i + 1) % n]) offer(i, i);
+  // Sweep the edges' x-extents (the comparisons are exact: interval overlap of the coordinates).
+  struct Box { double x0, x1, y0, y1; std::size_t e; };
+  std::vector<Box> boxes(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Segment_2 si(pts[i], pts[(i + 1) % n]);
-    if (si.is_degenerate()) return {static_cast<int>(i), static_cast<int>(i)};
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
-      const Segment_2 sj(pts[j], pts[(j + 1) % n]);
-      if (adjacent) {
-        // Adjacent edges may only share their common vertex: overlapping means folding back.
-        if (CGAL::collinear(si.source(), si.target(), sj.target()) &&
-            CGAL::angle(si.source(), si.target(), sj.target()) == CGAL::ACUTE &&
-            CGAL::orientation(si.source(), si.target(), sj.target()) == CGAL::COLLINEAR &&
-            (sj.has_on(si.source()) || si.has_on(sj.target())))
-          return {static_cast<int>(i), static_cast<int>(j)};
-        continue;
-      }
-      if (CGAL::do_intersect(si, sj)) return {static_cast<int>(i), static_cast<int>(j)};
-    }
+    const Vec2 &a = loop[i], &b = loop[(i + 1) % n];
+    boxes[i] = {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y), i};
   }
-  return {0, 0};
+  std::vector<Box> sorted = boxes;
+  std::sort(sorted.begin(), sorted.end(), [](const Box& a, const Box& b) { return a.x0 < b.x0; });
+  std::vector<Box> active;
+  for (const Box& b : sorted) {
+    std::size_t keep = 0;
+    for (const Box& a : active) {
+      if (a.x1 < b.x0) continue; // ends before b starts: never meets a later edge either
+      active[keep++] = a;
+      if (a.y1 < b.y0 || b.y1 < a.y0) continue;
+      const std::size_t i = std::min(a.e, b.e), j = std::max(a.e, b.e);
+      if (cross(i, j)) offer(i, j);
+    }
+    active.resize(keep);
+    active.push_back(b);
+  }
+  if (best.first == n) return {0, 0}; // not simple, but no pair found: report the start
+  return {static_cast<int>(best.first), static_cast<int>(best.second)};
 }
 
 } // namespace detail

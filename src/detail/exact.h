@@ -18,7 +18,9 @@ inline Point_2 to_cgal(const Vec2& p) { return {p.x, p.y}; }
 /// scanning `a` in order; {-1, -1} when none.
 std::pair<int, int> first_crossing(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
 
-/// First pair of non-adjacent crossing edges of the closed polygon (exact test); {-1,-1} if simple.
+/// First pair (i, j), i < j, of crossing edges of the closed polygon in scan order (edge i runs
+/// from p[i] to p[i + 1]; (i, i) for a zero-length edge; adjacent edges count when they fold
+/// back onto each other), exact predicates; {-1, -1} when the polygon is simple.
 std::pair<int, int> first_self_crossing(const std::vector<Vec2>& closed_polygon);
 
 } // namespace gearquad::detail
