@@ -32,6 +32,7 @@ add_library(gearquad
   src/curve.cpp
   src/geometry.cpp
   src/profile_csv.cpp
+  src/profile_fit.cpp
   src/section.cpp
   src/job/read.cpp
   src/job/check.cpp

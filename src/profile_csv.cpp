@@ -2,11 +2,13 @@
 #include "gearquad/geometry.h"
 #include "gearquad/error.h"
 #include "detail/exact.h"
+#include "detail/profile_fit.h"
 
 #include <CGAL/Polygon_2_algorithms.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,8 +16,9 @@
 namespace gearquad {
 namespace {
 
-// Shared end points of two curves given in the file may differ by formatting noise only.
-constexpr double join_tolerance = 1e-6; // mm
+// The default snap tolerance, relative to the tooth height (about 0.00045 m): covers points
+// rounded to 4 decimals (mm) from module 0.2 mm up, far below any designed feature.
+constexpr double default_snap_tolerance_per_height = 2e-4;
 
 int slot_of(const std::string& name) {
   if (name == "left_fillet") return 0;
@@ -50,10 +53,19 @@ std::string where(const Profile_points& pp, int line) { return pp.source + ":" +
 std::string source_name(const Profile_points& pp) { return pp.source.empty() ? "profile points" : pp.source; }
 
 // The CSV line of point k of curve slot s when the points were read from a file (the reader
-// fills `line` beside `points`), else 0: points built in code have no lines.
+// fills `line` beside `points`), else 0: points built in code have no lines. (Inside
+// make_profile_tooth, after close points were dropped, a negative entry -(i + 1) keeps the
+// index i of a point built in code: see given_index.)
 int line_of(const Profile_points& pp, int s, int k) {
   const auto& c = pp.curves[s];
-  return c.line.size() == c.points.size() && k >= 0 && k < static_cast<int>(c.line.size()) ? c.line[k] : 0;
+  return c.line.size() == c.points.size() && k >= 0 && k < static_cast<int>(c.line.size()) ? std::max(c.line[k], 0) : 0;
+}
+
+// The index of point k of curve slot s among the points as given.
+int given_index(const Profile_points& pp, int s, int k) {
+  const auto& c = pp.curves[s];
+  if (c.line.size() == c.points.size() && k >= 0 && k < static_cast<int>(c.line.size()) && c.line[k] < 0) return -c.line[k] - 1;
+  return k;
 }
 
 // Where point k of curve slot s is, for messages: "file.csv:12", or "source: left_profile
@@ -61,63 +73,7 @@ int line_of(const Profile_points& pp, int s, int k) {
 std::string where_point(const Profile_points& pp, int s, int k) {
   const int l = line_of(pp, s, k);
   if (l > 0) return where(pp, l);
-  return source_name(pp) + ": " + slot_name(s) + " point " + std::to_string(k) + " (counting from 0)";
-}
-
-// The first pair (i, j), i < j, of crossing edges of the closed loop (edge i runs from loop[i]
-// to loop[i + 1]; (i, i) for a zero-length edge), in the order of a scan over i then j, or
-// {-1, -1} when the loop is simple. Adjacent edges count only when they fold back onto each
-// other (collinear, the other ends on the same side of the shared vertex).
-// Not detail::first_self_crossing: it tests the adjacent pair (0, n - 1) at the wrong shared
-// vertex (it reports a fold whenever edge 0 crosses nothing else) and scans all pairs, which
-// takes hours on a profile of 10^5 points; here the candidates come from a sweep over x.
-std::pair<int, int> crossing_edges(const std::vector<Vec2>& loop) {
-  using detail::Point_2;
-  using detail::Segment_2;
-  const std::size_t n = loop.size();
-  std::vector<Point_2> p;
-  p.reserve(n);
-  for (const auto& v : loop) p.push_back(detail::to_cgal(v));
-  if (CGAL::is_simple_2(p.begin(), p.end(), detail::K())) return {-1, -1};
-  auto folds = [&](const Point_2& a, const Point_2& c, const Point_2& b) { // edges a-c and c-b
-    return CGAL::collinear(a, c, b) && CGAL::angle(a, c, b) == CGAL::ACUTE;
-  };
-  auto cross = [&](std::size_t i, std::size_t j) { // i < j
-    if (j == i + 1) return folds(p[i], p[j], p[(j + 1) % n]);
-    if (i == 0 && j == n - 1) return folds(p[1], p[0], p[n - 1]);
-    return CGAL::do_intersect(Segment_2(p[i], p[(i + 1) % n]), Segment_2(p[j], p[(j + 1) % n]));
-  };
-  // Best (first in scan order) pair so far; a zero-length edge i comes before any (i, j).
-  std::pair<std::size_t, std::size_t> best{n, n};
-  auto offer = [&](std::size_t i, std::size_t j) {
-    if (i < best.first || (i == best.first && j < best.second)) best = {i, j};
-  };
-  for (std::size_t i = 0; i < n; ++i)
-    if (p[i] == p[(i + 1) % n]) offer(i, i);
-  // Sweep the edges' x-extents (the comparisons are exact: interval overlap of the coordinates).
-  struct Box { double x0, x1, y0, y1; std::size_t e; };
-  std::vector<Box> boxes(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 &a = loop[i], &b = loop[(i + 1) % n];
-    boxes[i] = {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y), i};
-  }
-  std::vector<Box> sorted = boxes;
-  std::sort(sorted.begin(), sorted.end(), [](const Box& a, const Box& b) { return a.x0 < b.x0; });
-  std::vector<Box> active;
-  for (const Box& b : sorted) {
-    std::size_t keep = 0;
-    for (const Box& a : active) {
-      if (a.x1 < b.x0) continue; // ends before b starts: never meets a later edge either
-      active[keep++] = a;
-      if (a.y1 < b.y0 || b.y1 < a.y0) continue;
-      const std::size_t i = std::min(a.e, b.e), j = std::max(a.e, b.e);
-      if (cross(i, j)) offer(i, j);
-    }
-    active.resize(keep);
-    active.push_back(b);
-  }
-  if (best.first == n) return {0, 0}; // not simple, but no pair found: report the start
-  return {static_cast<int>(best.first), static_cast<int>(best.second)};
+  return source_name(pp) + ": " + slot_name(s) + " point " + std::to_string(given_index(pp, s, k)) + " (counting from 0)";
 }
 
 // Points built in code are not checked by the reader: the same checks here, by point index.
@@ -131,10 +87,105 @@ void check_points(const Profile_points& pp) {
       const Vec2& p = c.points[k];
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
         throw Error(where_point(pp, s, static_cast<int>(k)) + ": x and y must be finite numbers (mm)");
-      if (k > 0 && p == c.points[k - 1])
-        throw Error(where_point(pp, s, static_cast<int>(k)) + ": repeats the previous point of " + slot_name(s));
     }
   }
+}
+
+// The tolerance within which curve ends are snapped together and onto the rim sides and
+// points closer than it to their neighbour are dropped: the user's, or the default relative
+// to the tooth height (from the tip and fillet-end radii of the given points).
+// Without a fit (with_fit = false) the tolerance for dropping close points: dense measured points
+// are what the fit needs.
+double snap_tolerance(const Profile_points& pp, const Profile_tooth_params& prm, bool with_fit = true) {
+  if (prm.snap_tolerance >= 0) return prm.snap_tolerance;
+  double r_tip = 0;
+  for (int s : {1, 2, 3})
+    for (const auto& p : pp.curves[s].points) r_tip = std::max(r_tip, norm(p));
+  const double r_end = std::min(norm(pp.curves[0].points.back()), norm(pp.curves[4].points.back()));
+  return default_snap_tolerance_per_height * std::max(0.0, r_tip - r_end) + (with_fit ? 4.0 * prm.fit_tolerance : 0.0);
+}
+
+// Drops repeated points and points within `tol` of the previous kept one (rounded or densely
+// measured points), keeping both end points of every curve.
+void drop_close_points(Profile_points& pp, double tol) {
+  for (int s = 0; s < 5; ++s) {
+    auto& c = pp.curves[s];
+    const bool lines = c.line.size() == c.points.size();
+    std::vector<Vec2> pts;
+    std::vector<int> line;
+    for (std::size_t k = 0; k < c.points.size(); ++k) {
+      const bool last = k + 1 == c.points.size();
+      if (!pts.empty() && norm(c.points[k] - pts.back()) <= tol) {
+        if (!last) continue;
+        if (pts.size() > 1) { pts.pop_back(); line.pop_back(); } // keep the end point instead
+        else if (c.points[k] == pts.back()) continue;
+      }
+      pts.push_back(c.points[k]);
+      line.push_back(lines ? c.line[k] : -static_cast<int>(k) - 1);
+    }
+    if (pts.size() < 2 || pts.front() == pts.back())
+      throw Error(source_name(pp) + ": curve " + slot_name(s) + " has all its points within " + std::to_string(tol) +
+                  " mm of each other; give the curve's points, or a smaller profile_tolerance");
+    c.points = std::move(pts);
+    c.line = std::move(line);
+  }
+}
+
+// Chains the curves (each starts where the previous one ends, within `tol`) and puts the fillet
+// ends on the rim sides. Returns the fillet end radius.
+double snap_curve_ends(Profile_points& pp, const Profile_tooth_params& prm, double tol) {
+  auto& LF = pp.curves[0]; auto& LP = pp.curves[1]; auto& TL = pp.curves[2];
+  auto& RP = pp.curves[3]; auto& RF = pp.curves[4];
+  const std::string tol_note = " (tolerance " + std::to_string(tol) + " mm: profile_tolerance in the job)";
+  auto join = [&](Profile_points::Curve_points& a, bool a_end, int b_slot, const char* an, const char* bn) {
+    Profile_points::Curve_points& b = pp.curves[b_slot];
+    Vec2& pa = a_end ? a.points.back() : a.points.front();
+    Vec2& pb = b.points.front();
+    if (norm(pa - pb) > tol)
+      throw Error(where_point(pp, b_slot, 0) + ": " + bn + " must start where " + an + (a_end ? " ends" : " starts") +
+                  " (gap " + std::to_string(norm(pa - pb)) + " mm" + tol_note + "); curves run top_land left to right, "
+                  "profiles from the tip down, fillets from the profile to the rim side");
+    pb = pa;
+  };
+  join(TL, false, 1, "top_land", "left_profile");
+  join(TL, true, 3, "top_land", "right_profile");
+  join(LP, true, 0, "left_profile", "left_fillet");
+  join(RP, true, 4, "right_profile", "right_fillet");
+
+  // Fillets end on the rim sides: radial lines at -/+ pi / z.
+  const double side = pi / prm.teeth;
+  Vec2& p5 = LF.points.back();
+  Vec2& p6 = RF.points.back();
+  auto off_line = [](const Vec2& p, double beta) { return std::abs(p.x * std::cos(beta) - p.y * std::sin(beta)); };
+  if (off_line(p5, -side) > tol || p5.y <= 0)
+    throw Error(where_point(pp, 0, static_cast<int>(LF.points.size()) - 1) + ": left_fillet must end on the left rim side (the radial line at -180/z = " +
+                std::to_string(-180.0 / prm.teeth) + " deg from the tooth axis); it is " +
+                std::to_string(off_line(p5, -side)) + " mm off" + tol_note);
+  if (off_line(p6, side) > tol || p6.y <= 0)
+    throw Error(where_point(pp, 4, static_cast<int>(RF.points.size()) - 1) + ": right_fillet must end on the right rim side (the radial line at +180/z = " +
+                std::to_string(180.0 / prm.teeth) + " deg from the tooth axis); it is " +
+                std::to_string(off_line(p6, side)) + " mm off" + tol_note);
+  const double r5 = norm(p5), r6 = norm(p6);
+  if (std::abs(r5 - r6) > tol)
+    throw Error(where_point(pp, 4, static_cast<int>(RF.points.size()) - 1) + ": the fillets must end at the same radius so that teeth can share rim sides "
+                "(left " + std::to_string(r5) + " mm, right " + std::to_string(r6) + " mm" + tol_note + ")");
+  const double rf = 0.5 * (r5 + r6);
+  p5 = from_polar_y(rf, -side);
+  p6 = from_polar_y(rf, side);
+  return rf;
+}
+
+// Measured points: every curve replaced by its smoothing fit (ends kept). Returns the largest
+// RMS and maximum distances of the fit from the points, for the tooth's description.
+std::pair<double, double> fit_curves(Profile_points& pp, double rms) {
+  double worst_rms = 0, worst_max = 0;
+  for (auto& c : pp.curves) {
+    const detail::Profile_fit f = detail::fit_profile_points(c.points, rms);
+    c.points = f.points;
+    worst_rms = std::max(worst_rms, f.rms);
+    worst_max = std::max(worst_max, f.max);
+  }
+  return {worst_rms, worst_max};
 }
 
 } // namespace
@@ -185,8 +236,6 @@ Profile_points read_profile_csv(const std::string& path) {
     if (!parse_double(f[1], x) || !parse_double(f[2], y))
       throw Error(where(pp, no) + ": x and y must be numbers (mm), got '" + f[1] + "', '" + f[2] + "'");
     auto& c = pp.curves[s];
-    if (!c.points.empty() && c.points.back() == Vec2{x, y})
-      throw Error(where(pp, no) + ": repeats the previous point of " + f[0]);
     c.points.push_back({x, y});
     c.line.push_back(no);
   }
@@ -203,45 +252,20 @@ Tooth make_profile_tooth(const Profile_points& pp_in, const Profile_tooth_params
   if (!std::isfinite(prm.rim_inner_radius) || prm.rim_inner_radius < 0)
     throw Error("rim_inner_radius = " + std::to_string(prm.rim_inner_radius) +
                 " mm: give a finite radius > 0, or 0 for the root radius minus the tooth height");
+  if (!std::isfinite(prm.snap_tolerance))
+    throw Error("profile_tolerance must be a finite length in mm (or leave it out for the default)");
+  if (!std::isfinite(prm.fit_tolerance) || prm.fit_tolerance < 0)
+    throw Error("profile_fit = " + std::to_string(prm.fit_tolerance) + " mm: give the points' noise (RMS, mm) >= 0; 0 interpolates them");
   check_points(pp_in);
   Profile_points pp = pp_in;
+  const double tol = snap_tolerance(pp, prm);
+  drop_close_points(pp, snap_tolerance(pp, prm, false));
+  const double rf = snap_curve_ends(pp, prm, tol);
+  const auto fit = prm.fit_tolerance > 0 ? fit_curves(pp, prm.fit_tolerance) : std::pair<double, double>{0, 0};
   auto& LF = pp.curves[0]; auto& LP = pp.curves[1]; auto& TL = pp.curves[2];
   auto& RP = pp.curves[3]; auto& RF = pp.curves[4];
-  auto join = [&](Profile_points::Curve_points& a, bool a_end, int b_slot, const char* an, const char* bn) {
-    Profile_points::Curve_points& b = pp.curves[b_slot];
-    Vec2& pa = a_end ? a.points.back() : a.points.front();
-    Vec2& pb = b.points.front();
-    if (norm(pa - pb) > join_tolerance)
-      throw Error(where_point(pp, b_slot, 0) + ": " + bn + " must start where " + an + (a_end ? " ends" : " starts") +
-                  " (gap " + std::to_string(norm(pa - pb)) + " mm); curves run top_land left to right, "
-                  "profiles from the tip down, fillets from the profile to the rim side");
-    pb = pa;
-  };
-  join(TL, false, 1, "top_land", "left_profile");
-  join(TL, true, 3, "top_land", "right_profile");
-  join(LP, true, 0, "left_profile", "left_fillet");
-  join(RP, true, 4, "right_profile", "right_fillet");
-
-  // Fillets end on the rim sides: radial lines at -/+ pi / z.
   const double side = pi / prm.teeth;
-  Vec2& p5 = LF.points.back();
-  Vec2& p6 = RF.points.back();
-  auto off_line = [](const Vec2& p, double beta) { return std::abs(p.x * std::cos(beta) - p.y * std::sin(beta)); };
-  if (off_line(p5, -side) > join_tolerance || p5.y <= 0)
-    throw Error(where_point(pp, 0, static_cast<int>(LF.points.size()) - 1) + ": left_fillet must end on the left rim side (the radial line at -180/z = " +
-                std::to_string(-180.0 / prm.teeth) + " deg from the tooth axis); it is " +
-                std::to_string(off_line(p5, -side)) + " mm off");
-  if (off_line(p6, side) > join_tolerance || p6.y <= 0)
-    throw Error(where_point(pp, 4, static_cast<int>(RF.points.size()) - 1) + ": right_fillet must end on the right rim side (the radial line at +180/z = " +
-                std::to_string(180.0 / prm.teeth) + " deg from the tooth axis); it is " +
-                std::to_string(off_line(p6, side)) + " mm off");
-  const double r5 = norm(p5), r6 = norm(p6);
-  if (std::abs(r5 - r6) > join_tolerance)
-    throw Error(where_point(pp, 4, static_cast<int>(RF.points.size()) - 1) + ": the fillets must end at the same radius so that teeth can share rim sides "
-                "(left " + std::to_string(r5) + " mm, right " + std::to_string(r6) + " mm)");
-  const double rf = 0.5 * (r5 + r6);
-  p5 = from_polar_y(rf, -side);
-  p6 = from_polar_y(rf, side);
+  const Vec2 p5 = LF.points.back(), p6 = RF.points.back();
 
   // Exact simplicity test on the given points (the closed loop with the rim), so that a
   // crossing is reported at the CSV line that causes it.
@@ -274,7 +298,7 @@ Tooth make_profile_tooth(const Profile_points& pp_in, const Profile_tooth_params
     loop.push_back(from_polar_y(r_rim, side)); origin.push_back({-1, 0});
     add(4, true, false);   // right_fillet, P6 .. P4
     add(3, true, false, 1, static_cast<int>(RP.points.size()) - 1); // right_profile without its ends
-    const auto hit = crossing_edges(loop);
+    const auto hit = detail::first_self_crossing(loop);
     if (hit.first >= 0) {
       // From a CSV: the latest line of the two crossing segments' points (the line that causes
       // it). Points built in code: both segments, by curve and point index.
@@ -295,7 +319,7 @@ Tooth make_profile_tooth(const Profile_points& pp_in, const Profile_tooth_params
         throw Error(where(pp, l) + ": the profile crosses itself here (or folds back); points must trace a simple outline");
       auto name = [&](std::size_t e) {
         const Origin o = origin[e];
-        return o.slot < 0 ? std::string("the rim") : std::string(slot_name(o.slot)) + " point " + std::to_string(o.k);
+        return o.slot < 0 ? std::string("the rim") : std::string(slot_name(o.slot)) + " point " + std::to_string(given_index(pp, o.slot, o.k));
       };
       throw Error(source_name(pp) + ": the profile crosses itself (or folds back) between " + name(ends[0]) + " .. " +
                   name(ends[1]) + " and " + name(ends[2]) + " .. " + name(ends[3]) +
@@ -311,6 +335,11 @@ Tooth make_profile_tooth(const Profile_points& pp_in, const Profile_tooth_params
   Tooth t;
   t.from_points = true;
   t.description = "profile " + source_name(pp) + ", z = " + std::to_string(prm.teeth);
+  if (prm.fit_tolerance > 0) {
+    char b[160];
+    std::snprintf(b, sizeof b, ", fitted to the points (RMS %.3g mm, max %.3g mm)", fit.first, fit.second);
+    t.description += b;
+  }
   t.teeth = prm.teeth;
   t.root_radius = rf;
   t.tip_radius = r_tip;

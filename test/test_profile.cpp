@@ -2,15 +2,18 @@
 
 #include "gearquad/error.h"
 
+#include <algorithm>
 #include <fstream>
+#include <random>
 
 using namespace gearquad;
 using Catch::Matchers::WithinAbs;
 
 namespace {
 
-// CSV of a rack tooth's five upper curves, `n` points per curve.
-std::string tooth_csv(const Tooth& t, int n) {
+// CSV of a rack tooth's five upper curves, `n` points per curve, with `decimals` decimals
+// (17 significant digits when negative).
+std::string tooth_csv(const Tooth& t, int n, int decimals = -1) {
   std::string s = "# sampled from a rack-generated tooth\ncurve,x,y\n";
   const Boundary_curve cs[] = {Boundary_curve::top_land, Boundary_curve::left_profile, Boundary_curve::left_fillet,
                                Boundary_curve::right_profile, Boundary_curve::right_fillet};
@@ -18,7 +21,8 @@ std::string tooth_csv(const Tooth& t, int n) {
   for (auto c : cs)
     for (int i = 0; i <= n; ++i) {
       const Vec2 p = t.curve(c).point(static_cast<double>(i) / n);
-      std::snprintf(b, sizeof b, "%s,%.17g,%.17g\n", to_string(c), p.x, p.y);
+      if (decimals < 0) std::snprintf(b, sizeof b, "%s,%.17g,%.17g\n", to_string(c), p.x, p.y);
+      else std::snprintf(b, sizeof b, "%s,%.*f,%.*f\n", to_string(c), decimals, p.x, decimals, p.y);
       s += b;
     }
   return s;
@@ -135,9 +139,10 @@ TEST_CASE("profile: points built in code (no CSV lines) make a tooth or errors n
   Profile_points nan = good;
   nan.curves[2].points[3].y = std::nan("");
   CHECK_THROWS_WITH(make_profile_tooth(nan, {30, 0.0}), Catch::Contains("top_land point 3") && Catch::Contains("finite"));
+  // A repeated point is dropped, not refused (measured and rounded data repeat points).
   Profile_points twice = good;
   twice.curves[4].points[5] = twice.curves[4].points[4];
-  CHECK_THROWS_WITH(make_profile_tooth(twice, {30, 0.0}), Catch::Contains("right_fillet point 5") && Catch::Contains("repeats"));
+  CHECK_NOTHROW(make_profile_tooth(twice, {30, 0.0}));
   CHECK_THROWS_WITH(make_profile_tooth(good, {30, std::nan("")}), Catch::Contains("rim_inner_radius"));
   CHECK_THROWS_WITH(make_profile_tooth(good, {30, -1.0}), Catch::Contains("rim_inner_radius"));
 
@@ -157,4 +162,89 @@ TEST_CASE("profile: a crossing in a profile of many points is found quickly, at 
   CHECK_THROWS_WITH(make_profile_tooth(pp, {30, 0.0}), Catch::Contains("left_profile point 10000"));
   // A directory is not read as an empty file.
   CHECK_THROWS_WITH(read_profile_csv(gq_test::temp_dir("profile_dir")), Catch::Contains("is a directory"));
+}
+
+TEST_CASE("profile: points rounded to 4 or 5 decimals are snapped within the stated tolerance", "[profile]") {
+  const std::string dir = gq_test::temp_dir("profile_rounded");
+  for (double module : {0.5, 2.0, 10.0}) {
+    auto g = gq_test::paper_gear();
+    g.module = module;
+    const Tooth ref = make_rack_tooth(g);
+    for (int decimals : {4, 5}) {
+      INFO("module " << module << ", " << decimals << " decimals");
+      const auto pp = read_profile_csv(write(dir, "r.csv", tooth_csv(ref, 40, decimals)));
+      const Tooth t = make_profile_tooth(pp, {30, 0.0});
+      // Fillet ends exactly on the rim sides, curves within the rounding of the given ones.
+      CHECK(std::abs(t.P[5].x * std::cos(-pi / 30) - t.P[5].y * std::sin(-pi / 30)) < 1e-12 * module);
+      for (int c = 0; c < 5; ++c)
+        for (int i = 0; i <= 20; ++i)
+          CHECK(norm(t.curves[c].point(i / 20.0) - ref.curves[c].point(i / 20.0)) < 2e-4 * module + 2e-4);
+    }
+  }
+  // Beyond the tolerance the gap is still an error, and the message states the tolerance.
+  const Tooth ref = make_rack_tooth(gq_test::paper_gear());
+  Profile_points pp = read_profile_csv(write(dir, "g.csv", tooth_csv(ref, 40)));
+  pp.curves[1].points.front().x += 0.01; // 10 um off the top land's start (tooth height 4.5 mm: tolerance 0.9 um)
+  CHECK_THROWS_WITH(make_profile_tooth(pp, {30, 0.0}), Catch::Contains("must start where top_land starts") && Catch::Contains("tolerance 0.0009"));
+  Profile_tooth_params loose{30, 0.0};
+  loose.snap_tolerance = 0.02;
+  const Tooth t = make_profile_tooth(pp, loose);
+  CHECK(t.P[1] == t.curves[1].point(0.0));
+}
+
+TEST_CASE("profile: noisy measured points are fitted within the stated noise", "[profile]") {
+  // 300 points per curve with 2 um of noise in x and in y (so 2 um RMS normal to the curves;
+  // shared end points share their noise, as one measured point split between two curves);
+  // profile_fit = 0.002 recovers the clean tooth much closer than the noise.
+  const Tooth ref = make_rack_tooth(gq_test::paper_gear());
+  const std::string dir = gq_test::temp_dir("profile_noisy");
+  const Profile_points clean = read_profile_csv(write(dir, "c.csv", tooth_csv(ref, 300)));
+  for (unsigned seed : {1u, 2u, 3u}) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.002);
+    Profile_points noisy = clean;
+    for (auto& c : noisy.curves)
+      for (auto& p : c.points) p = p + Vec2{noise(rng), noise(rng)};
+    noisy.curves[1].points.front() = noisy.curves[2].points.front();
+    noisy.curves[3].points.front() = noisy.curves[2].points.back();
+    noisy.curves[0].points.front() = noisy.curves[1].points.back();
+    noisy.curves[4].points.front() = noisy.curves[3].points.back();
+    Profile_tooth_params fit{30, 0.0};
+    fit.fit_tolerance = 0.002;
+    const Tooth t = make_profile_tooth(noisy, fit);
+    CHECK(t.description.find("fitted") != std::string::npos);
+    double worst = 0, rms = 0;
+    int n = 0;
+    for (int c = 0; c < 5; ++c)
+      for (int i = 0; i <= 200; ++i) {
+        // Distance to the clean curve: to the nearest chord of 2000 (the parameters differ).
+        const Vec2 q = t.curves[c].point(i / 200.0);
+        double d = 1e9;
+        for (int k = 0; k < 2000; ++k) {
+          const Vec2 a = ref.curves[c].point(k / 2000.0), b = ref.curves[c].point((k + 1) / 2000.0);
+          const double u = std::clamp(dot(q - a, b - a) / dot(b - a, b - a), 0.0, 1.0);
+          d = std::min(d, norm(q - (a + u * (b - a))));
+        }
+        worst = std::max(worst, d);
+        rms += d * d;
+        ++n;
+      }
+    rms = std::sqrt(rms / n);
+    INFO("seed " << seed << ": RMS " << rms << " mm, max " << worst << " mm");
+    CHECK(rms < 0.001);   // half the noise
+    CHECK(worst < 0.006); // three noise RMS, at the curves' ends that stay where measured
+  }
+}
+
+TEST_CASE("profile: a crossing is named by the curves that cross, not by the loop's closing vertex", "[profile]") {
+  // Regression: the self-crossing search tested the closing pair of edges (last, first) at the
+  // wrong shared vertex, so any crossing that did not involve the first edge was reported as
+  // "top_land meets right_profile".
+  Tooth t = make_rack_tooth(gq_test::paper_gear());
+  t.curves[int(Boundary_curve::left_fillet)] = Curve::line(t.P[3], t.P[6]); // across the tooth to the right rim side
+  const std::string bad = check_tooth_simple(t, 64);
+  INFO(bad);
+  CHECK(bad.find("left_fillet") != std::string::npos);
+  CHECK(bad.find("top_land") == std::string::npos);
+  CHECK(check_tooth_simple(make_rack_tooth(gq_test::paper_gear()), 64).empty());
 }

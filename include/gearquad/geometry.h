@@ -95,9 +95,19 @@ Profile_points read_profile_csv(const std::string& path);
 struct Profile_tooth_params {
   int teeth = 0;                 ///< z, for the rim sides at -/+ pi / z
   double rim_inner_radius = 0.0; ///< mm; 0 picks root radius - tooth height
+  /// mm: curve ends this close are joined, fillet ends this close to a rim side are put on it,
+  /// points this close to the previous one are dropped (rounded or repeated points). Negative:
+  /// 2e-4 of the tooth height (about 0.00045 m); for joins and rim sides plus four times
+  /// fit_tolerance (measured ends).
+  double snap_tolerance = -1.0;
+  /// mm, > 0 for measured points: each curve becomes a smoothing fit from which the points lie
+  /// this far (RMS, normal to the fit: the measurement noise); the curves' end points stay. 0: the splines
+  /// interpolate the points (designed profiles).
+  double fit_tolerance = 0.0;
 };
-/// Builds a tooth from points: C1 splines through them, rim built around. Validated: chained
-/// curves, fillets ending on the rim sides, a simple boundary (exact predicates).
+/// Builds a tooth from points: C1 splines through them (or through their smoothing fit), rim
+/// built around. Validated: chained curves, fillets ending on the rim sides, a simple boundary
+/// (exact predicates).
 Tooth make_profile_tooth(const Profile_points& points, const Profile_tooth_params& params);
 
 /// Checks that the closed boundary of the tooth is a simple polygon when every curve is

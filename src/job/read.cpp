@@ -9,7 +9,7 @@ namespace {
 Gear_spec read_gear(const toml::value& g, const std::string& where, const std::filesystem::path& dir) {
   Gear_spec s;
   if (find_key(g, "profile_csv")) {
-    check_keys(g, where, {"profile_csv", "teeth", "rim_inner_radius", "facewidth"});
+    check_keys(g, where, {"profile_csv", "teeth", "rim_inner_radius", "facewidth", "profile_tolerance", "profile_fit"});
     s.from_points = true;
     get(g, where, "profile_csv", s.profile_csv);
     const std::filesystem::path p(s.profile_csv);
@@ -17,6 +17,9 @@ Gear_spec read_gear(const toml::value& g, const std::string& where, const std::f
     get(g, where, "teeth", s.profile.teeth, 1, max_teeth);
     get(g, where, "rim_inner_radius", s.profile.rim_inner_radius, at_least_zero(max_length, "mm"), "0 picks the default");
     get(g, where, "facewidth", s.facewidth, positive(max_length, "mm"));
+    get(g, where, "profile_tolerance", s.profile.snap_tolerance, at_least_zero(max_length, "mm"),
+        "leave it out for 2e-4 of the tooth height");
+    get(g, where, "profile_fit", s.profile.fit_tolerance, at_least_zero(max_length, "mm"), "0 interpolates the points");
     if (!find_key(g, "teeth")) throw Error("job key '" + where + ".teeth' is required with profile_csv (the tooth number z)");
     return s;
   }
