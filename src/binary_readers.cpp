@@ -39,8 +39,16 @@ struct Cursor {
     return v;
   }
   void skip(std::size_t n) {
-    if (p + n > s.size()) fail("file ends inside binary data (truncated?)");
+    if (n > s.size() - p) fail("file ends inside binary data (truncated?)");
     p += n;
+  }
+  // A count read from the file, refused before anything is allocated for it when the rest of
+  // the file cannot hold that many records of at least `bytes_each` bytes.
+  std::size_t count(std::size_t bytes_each, const char* what) {
+    const std::size_t n = get<std::size_t>();
+    if (n > (s.size() - p) / bytes_each)
+      fail(std::string("declares ") + std::to_string(n) + " " + what + ", more than the rest of the file holds (truncated or corrupt)");
+    return n;
   }
   std::string line() {
     const auto e = s.find('\n', p);
@@ -100,14 +108,14 @@ Read_mesh read_msh_binary(const std::string& path) {
         }
       c.expect("$EndEntities");
     } else if (l == "$Nodes") {
-      const std::size_t blocks = c.get<std::size_t>(), total = c.get<std::size_t>();
+      const std::size_t blocks = c.count(4 * sizeof(int), "node blocks"), total = c.count(4 * sizeof(std::size_t), "nodes");
       c.get<std::size_t>(); c.get<std::size_t>();
       r.nodes.reserve(total);
       for (std::size_t b = 0; b < blocks; ++b) {
         const int dim = c.get<int>();
         c.get<int>();
         const int param = c.get<int>();
-        const std::size_t n = c.get<std::size_t>();
+        const std::size_t n = c.count(4 * sizeof(std::size_t), "nodes in a block");
         std::vector<std::size_t> tags(n);
         for (auto& t : tags) t = c.get<std::size_t>();
         for (std::size_t i = 0; i < n; ++i) {
@@ -120,21 +128,25 @@ Read_mesh read_msh_binary(const std::string& path) {
       }
       c.expect("$EndNodes");
     } else if (l == "$Elements") {
-      const std::size_t blocks = c.get<std::size_t>();
+      const std::size_t blocks = c.count(3 * sizeof(int), "element blocks");
       c.get<std::size_t>(); c.get<std::size_t>(); c.get<std::size_t>();
       for (std::size_t b = 0; b < blocks; ++b) {
         const int dim = c.get<int>();
         c.get<int>();
         const int type = c.get<int>();
-        const std::size_t n = c.get<std::size_t>();
         const int k = msh_nodes_of(type);
         if (k < 0) c.fail("element type " + std::to_string(type) + " is not known");
+        const std::size_t n = c.count((1 + static_cast<std::size_t>(k)) * sizeof(std::size_t), "elements in a block");
+        // Second-order quads (9 and 8 nodes) are measured on their corner nodes, listed first.
+        const bool quad = dim == 2 && (type == 3 || type == 10 || type == 16);
         for (std::size_t i = 0; i < n; ++i) {
           c.get<std::size_t>();
-          if (dim == 2 && type == 3) {
+          if (quad) {
             std::array<std::size_t, 4> q;
             for (auto& v : q) v = c.get<std::size_t>();
+            c.skip(static_cast<std::size_t>(k - 4) * sizeof(std::size_t));
             quads.push_back(q);
+            if (type != 3) ++r.quadratic;
           } else {
             c.skip(static_cast<std::size_t>(k) * sizeof(std::size_t));
             if (dim == 2 && type == 2) ++r.triangles;
@@ -301,10 +313,12 @@ Read_mesh read_vtu_appended(const std::string& path, const std::string& s) {
     const auto end = static_cast<std::size_t>(off[i]);
     if (end > conn.size() || end < start) throw Error(path + ": offsets exceed the connectivity");
     const int t = static_cast<int>(types[i]);
-    if (t == 9 && end - start == 4)
+    // VTK_QUAD, or VTK_QUADRATIC_QUAD / VTK_BIQUADRATIC_QUAD measured on their corners (first).
+    if ((t == 9 && end - start == 4) || (t == 23 && end - start == 8) || (t == 28 && end - start == 9)) {
       r.quads.push_back({static_cast<int>(conn[start]), static_cast<int>(conn[start + 1]), static_cast<int>(conn[start + 2]),
                          static_cast<int>(conn[start + 3])});
-    else if (t == 5) ++r.triangles;
+      if (t != 9) ++r.quadratic;
+    } else if (t == 5) ++r.triangles;
     else if (t == 3 || t == 1) { /* lines and vertices are not 2D cells */ }
     else ++r.other;
     start = end;

@@ -73,11 +73,14 @@ Read_mesh read_msh(const std::string& path) {
           std::istringstream bh(l);
           int dim, tag, param;
           long cnt;
-          if (!(bh >> dim >> tag >> param >> cnt)) L.fail("bad node block header");
-          std::vector<long> tags(cnt);
+          if (!(bh >> dim >> tag >> param >> cnt) || cnt < 0) L.fail("bad node block header");
+          std::vector<long> tags; // grown line by line: a count the file cannot hold ends in "truncated"
           for (long i = 0; i < cnt; ++i) {
             if (!L.next(l)) L.fail("truncated node tags");
-            tags[i] = std::stol(l);
+            std::istringstream t(l);
+            long v;
+            if (!(t >> v)) L.fail("a node tag must be an integer: '" + l + "'");
+            tags.push_back(v);
           }
           for (long i = 0; i < cnt; ++i) {
             if (!L.next(l)) L.fail("truncated node coordinates");
@@ -126,7 +129,12 @@ Read_mesh read_msh(const std::string& path) {
             while (c >> v) nv.push_back(v);
             const int k = nodes_of(type);
             if (k == 3 || k == 4) nv.resize(k);
-            if (k > 4) { ++r.other; continue; }
+            // Second-order quads (9 and 8 nodes) are measured on their corner nodes, listed first.
+            if (type == 10 || type == 16) {
+              if (nv.size() < static_cast<std::size_t>(k)) L.fail("element line has too few nodes");
+              nv.resize(4);
+              ++r.quadratic;
+            } else if (k > 4) { ++r.other; continue; }
             add_cell(r, nv, index, L);
           }
         }
@@ -142,9 +150,11 @@ Read_mesh read_msh(const std::string& path) {
           for (int t = 0; t < ntags; ++t) { long dummy; c >> dummy; }
           const int k = nodes_of(type);
           if (k < 0) continue; // points and lines
-          if (k > 4) { ++r.other; continue; }
+          const bool quadratic_quad = type == 10 || type == 16;
+          if (k > 4 && !quadratic_quad) { ++r.other; continue; }
           std::vector<long> nv(k);
           for (int q = 0; q < k; ++q) if (!(c >> nv[q])) L.fail("element line has too few nodes");
+          if (quadratic_quad) { nv.resize(4); ++r.quadratic; }
           add_cell(r, nv, index, L);
         }
       }
@@ -187,7 +197,8 @@ Read_mesh read_inp(const std::string& path) {
         const auto tp = k.find("type=");
         const std::string type = tp == std::string::npos ? "" : k.substr(tp + 5, k.find_first_of(", ", tp + 5) - tp - 5);
         elem_nodes = (type.find('3') != std::string::npos && type.find("4") == std::string::npos) ? 3 : 4;
-        if (type.find('8') != std::string::npos || type.find('6') != std::string::npos) elem_nodes = 0;
+        if (type.find('8') != std::string::npos) elem_nodes = 8; // CPE8, CPS8, CAX8: corners first
+        else if (type.find('6') != std::string::npos) elem_nodes = 0;
       }
       continue;
     }
@@ -209,6 +220,11 @@ Read_mesh read_inp(const std::string& path) {
         L.fail("an *ELEMENT line needs integers: '" + l + "'");
       }
       if (elem_nodes == 0) { ++r.other; continue; }
+      if (elem_nodes == 8) {
+        if (nv.size() < 8) L.fail("an 8-node *ELEMENT line needs the element number and 8 nodes: '" + l + "'");
+        nv.resize(4);
+        ++r.quadratic;
+      }
       cells.push_back({nv, L.no});
     }
   }
@@ -269,10 +285,12 @@ Read_mesh read_vtu(const std::string& path) {
   for (std::size_t i = 0; i < off.size(); ++i) {
     const long n = off[i] - start;
     if (off[i] > static_cast<long>(conn.size()) || n < 0) throw Error(path + ": offsets exceed the connectivity");
-    if (types[i] == 9 && n == 4)
+    // VTK_QUAD, or VTK_QUADRATIC_QUAD / VTK_BIQUADRATIC_QUAD measured on their corners (first).
+    if ((types[i] == 9 && n == 4) || (types[i] == 23 && n == 8) || (types[i] == 28 && n == 9)) {
       r.quads.push_back({static_cast<int>(conn[start]), static_cast<int>(conn[start + 1]), static_cast<int>(conn[start + 2]),
                          static_cast<int>(conn[start + 3])});
-    else if (types[i] == 5) ++r.triangles;
+      if (types[i] != 9) ++r.quadratic;
+    } else if (types[i] == 5) ++r.triangles;
     else if (types[i] == 3 || types[i] == 1) { /* lines and vertices are not 2D cells */ }
     else ++r.other;
     start = off[i];
