@@ -31,6 +31,9 @@ namespace gearquad::cli {
 
 int cmd_quality(const std::string& path, bool json, const std::string& elements_csv) {
   const Read_mesh r = read_mesh_file(path);
+  if (r.quads.empty())
+    throw Error(path + ": no quadrilaterals to measure (" + std::to_string(r.triangles) + " triangles, " +
+                std::to_string(r.other) + " other 2D cells); gearquad quality measures 4-node quads and the corners of 8- and 9-node quads");
   std::vector<std::array<Vec2, 4>> quads;
   quads.reserve(r.quads.size());
   for (const auto& q : r.quads) quads.push_back({r.nodes[q[0]], r.nodes[q[1]], r.nodes[q[2]], r.nodes[q[3]]});
@@ -51,6 +54,7 @@ int cmd_quality(const std::string& path, bool json, const std::string& elements_
     j["file"] = path;
     j["format"] = r.format;
     j["nodes"] = r.nodes.size();
+    j["quadratic"] = r.quadratic;
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << path << " (" << r.format << "): " << r.nodes.size() << " nodes, " << s.elements << " quads, "
@@ -60,6 +64,12 @@ int cmd_quality(const std::string& path, bool json, const std::string& elements_
               << "  angles: min " << s.min_angle_min << " deg, max " << s.max_angle_max << " deg; aspect ratio max "
               << s.aspect_ratio_max << "\n  inverted: " << s.inverted << "\n";
     if (s.triangles) std::cout << "  note: " << s.triangles << " triangles are counted but not measured\n";
+    if (r.quadratic) std::cout << "  note: " << r.quadratic << " of the quads are second order, measured on their corner nodes\n";
+  }
+  // An invalid mesh is measured and printed, then reported with its own exit status.
+  if (s.inverted > 0) {
+    std::cerr << "gearquad: error: " << path << ": the mesh is invalid: " << s.inverted << " inverted elements\n";
+    return 3;
   }
   return 0;
 }
