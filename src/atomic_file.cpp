@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <algorithm>
 #include <cstring>
 #include <fcntl.h>
 #include <string>
@@ -93,15 +94,56 @@ void unregister_temp(int slot) {
 
 std::string errno_text() { return std::strerror(errno); }
 
+// Where the bytes for `path` go: through symbolic links to the file they name (a link is
+// written through, not replaced), and `direct` for targets that are not regular files (a
+// device, a FIFO, /dev/stdout): those are written in place, never replaced.
+struct Target {
+  std::string path;
+  bool direct = false;
+};
+
+Target resolve_target(const std::string& path) {
+  struct stat st{};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) return {path, true};
+  std::string p = path;
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat ls{};
+    if (::lstat(p.c_str(), &ls) != 0 || !S_ISLNK(ls.st_mode)) break;
+    std::string link(4096, '\0');
+    const ssize_t n = ::readlink(p.c_str(), link.data(), link.size());
+    if (n <= 0 || static_cast<std::size_t>(n) >= link.size()) break;
+    link.resize(static_cast<std::size_t>(n));
+    // /proc/self/fd/N (what /dev/stdout names) is not a path to put a temporary file beside.
+    if (link.rfind("/proc/", 0) == 0 || link.find(":[") != std::string::npos) return {path, true};
+    if (link[0] != '/') {
+      const auto slash = p.rfind('/');
+      link = (slash == std::string::npos ? std::string() : p.substr(0, slash + 1)) + link;
+    }
+    p = link;
+  }
+  return {p, false};
+}
+
 } // namespace
 
-// A temporary file written through the Sink's buffer with write(2), patched with pwrite(2).
+// A temporary file written through the Sink's buffer with write(2), patched with pwrite(2); or,
+// for a target that is not a regular file, the bytes held until commit and written in place.
 struct Output_files::File final : Sink {
-  std::string path, tmp;
+  std::string path, dest, tmp; // as given; what it names (through links); the temporary file
   int fd = -1, slot = -1;
-  bool closed = false, moved = false;
+  bool closed = false, moved = false, direct = false;
+  std::string held; // direct targets: the whole file, so that patches work on a pipe too
 
-  explicit File(const std::string& p) : path(p), tmp(p + ".tmp" + std::to_string(::getpid())) {
+  explicit File(const std::string& p) : path(p) {
+    const Target t = resolve_target(p);
+    direct = t.direct;
+    if (direct) {
+      fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+      if (fd < 0) throw Error("cannot write '" + path + "' (" + errno_text() + ")");
+      return;
+    }
+    dest = t.path;
+    tmp = dest + ".tmp" + std::to_string(::getpid());
     install_handlers();
     slot = register_temp(tmp);
     fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
@@ -113,10 +155,10 @@ struct Output_files::File final : Sink {
   }
   ~File() override {
     if (fd >= 0) ::close(fd);
-    if (!moved) ::unlink(tmp.c_str());
+    if (!moved && !direct) ::unlink(tmp.c_str());
     unregister_temp(slot);
   }
-  void drain(const char* d, std::size_t n) override {
+  void write_all(const char* d, std::size_t n) {
     while (n) {
       const ssize_t w = ::write(fd, d, n);
       if (w < 0 && errno == EINTR) continue;
@@ -124,7 +166,12 @@ struct Output_files::File final : Sink {
       d += w; n -= static_cast<std::size_t>(w);
     }
   }
+  void drain(const char* d, std::size_t n) override {
+    if (direct) held.append(d, n);
+    else write_all(d, n);
+  }
   void rewrite(std::uint64_t pos, const char* d, std::size_t n) override {
+    if (direct) { std::copy_n(d, n, held.begin() + static_cast<std::ptrdiff_t>(pos)); return; }
     while (n) {
       const ssize_t w = ::pwrite(fd, d, n, static_cast<off_t>(pos));
       if (w < 0 && errno == EINTR) continue;
@@ -135,10 +182,19 @@ struct Output_files::File final : Sink {
   void close_file() {
     if (closed) return;
     flush();
+    closed = true;
+    if (direct) return; // written at commit
     const int r = ::close(fd);
     fd = -1;
     if (r != 0) throw Error("failed writing '" + path + "': " + errno_text());
-    closed = true;
+  }
+  // Direct targets, after every regular file is in place.
+  void write_direct() {
+    write_all(held.data(), held.size());
+    held.clear();
+    const int r = ::close(fd);
+    fd = -1;
+    if (r != 0) throw Error("failed writing '" + path + "': " + errno_text());
   }
 };
 
@@ -166,16 +222,19 @@ void Output_files::commit() {
   // A target that cannot be replaced (a directory in its place) fails the whole set first.
   for (auto& f : files_) {
     struct stat st{};
-    if (::stat(f->path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    if (!f->direct && ::stat(f->dest.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
       throw Error("cannot write '" + f->path + "': a directory of that name is in the way");
   }
   for (auto& f : files_) {
-    if (::rename(f->tmp.c_str(), f->path.c_str()) != 0)
+    if (f->direct) continue;
+    if (::rename(f->tmp.c_str(), f->dest.c_str()) != 0)
       throw Error("cannot move the new file into place at '" + f->path + "': " + errno_text());
     f->moved = true;
     unregister_temp(f->slot);
     f->slot = -1;
   }
+  for (auto& f : files_)
+    if (f->direct) f->write_direct();
 }
 
 void write_file_atomic(const std::string& path, const std::string& content) { write_files_atomic({{path, content}}); }
