@@ -48,6 +48,7 @@ add_library(gearquad
   src/refinement/subdivision.cpp
   src/refinement/transitions.cpp
   src/refinement/assembly.cpp
+  src/refinement/template_centre.cpp
   src/contact.cpp
   src/hertz.cpp
   src/pair/analysis.cpp

@@ -6,6 +6,7 @@
 #include "gearquad/contact.h"
 #include "gearquad/error.h"
 #include "gearquad/mesh_checks.h"
+#include "gearquad/pipeline.h"
 #include "gearquad/refinement.h"
 
 #include <map>
@@ -244,4 +245,35 @@ TEST_CASE("auto areas: Table 3 rows at Q, T and C for every tooth in contact", "
     CHECK(found);
   }
   CHECK_THROWS_WITH(resolve_areas(specs, s, Area_context{}), Catch::Contains("RA1") && Catch::Contains("contact point"));
+}
+
+// Random small undercut teeth (z 7-9, x < 0 or asymmetric, nseg 1-3) whose valid base meshes
+// the refinement inverted: the patch map's centre of a template on a strongly skewed element
+// left a template-1 piece non-convex (no smoothing involved).
+TEST_CASE("refinement: template centres never invert a piece of a valid base mesh (undercut reproducers)", "[refinement]") {
+  for (const char* name : {"refine_inverts_1.toml", "refine_inverts_2.toml", "refine_inverts_3.toml"}) {
+    INFO(name);
+    const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/quality/" + name);
+    Run_options o;
+    o.smooth = false;
+    const Mesh_run run = run_mesh(job, o);
+    REQUIRE(run.refined);
+    CHECK(check_mesh(run.base.mesh).inverted == 0);
+    CHECK(run.refined->report.template_centres_moved > 0); // the repair was needed
+    const Validity v = check_mesh(run.refined->mesh);
+    INFO(v.problem);
+    CHECK(v.inverted == 0);
+    CHECK(v.conformal);
+    CHECK(v.hanging_nodes == 0);
+  }
+}
+
+TEST_CASE("refinement: the paper's example keeps every template centre at its patch-map point", "[refinement]") {
+  const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/paper_pair.toml");
+  Run_options o;
+  o.smooth = false;
+  const Mesh_run run = run_mesh(job, o);
+  REQUIRE(run.refined);
+  CHECK(run.refined->report.template_centres_moved == 0);
+  CHECK(run.refined->mesh.number_of_faces() == 1793);
 }

@@ -61,6 +61,9 @@ struct Refinement_report {
   std::size_t template1 = 0, template2 = 0;
   std::array<std::size_t, 4> template1_by_corner{}; ///< template 1 by the active corner's index in its element
   std::size_t balance_splits = 0, closure_splits = 0;
+  /// Templates whose centre node left the patch map's point because a piece would have
+  /// inverted there (strongly curved or skewed elements): moved to the best point for its pieces.
+  std::size_t template_centres_moved = 0;
   double seconds = 0.0;
 };
 

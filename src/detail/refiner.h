@@ -204,6 +204,12 @@ struct Template_choice { std::uint8_t kind = 0, corner = 0; };
 /// their edge, and starts over until nothing conflicts. Returns the final leaves.
 std::vector<int> choose_templates(Refiner& refiner, std::vector<Template_choice>& choice, Refinement_report& report);
 
+/// The centre node `centre` of a template whose `pieces` quads are `n` (node ids into `pos`):
+/// left at its patch-map point when every piece is valid there; otherwise moved to where the
+/// pieces are valid and their largest f_O is smallest (it is private to the template,
+/// so nothing else moves). Returns true when it moved (refinement/template_centre.cpp).
+bool place_template_centre(std::vector<Vec2>& pos, const std::array<std::array<int, 4>, 4>& n, int pieces, int centre);
+
 /// The Surface_mesh of the leaves and their templates, with the gq_ maps (refinement/assembly.cpp).
 Mesh assemble_refined_mesh(Refiner& refiner, const std::vector<int>& leaves, const std::vector<Template_choice>& choice,
                            Refinement_report& report);

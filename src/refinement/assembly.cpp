@@ -48,26 +48,36 @@ public:
     auto mid = [&](int k) { const int k1 = (k + 1) % 4; return Dyadic{(U[k] + U[k1]) / 2, (V[k] + V[k1]) / 2}; };
     // Corners come from the leaf (one may be its parent's centre, which has no key); edge
     // midpoints and the centre by key, shared with the neighbours.
-    auto make = [&](const std::array<Dyadic, 4>& d, int lvl, int transition) {
+    auto ids = [&](const std::array<Dyadic, 4>& d) {
       std::array<int, 4> n;
       for (int k = 0; k < 4; ++k) {
         int corner = -1;
         for (int q = 0; q < 4; ++q) if (d[k] == cor(q)) corner = q;
         n[k] = corner >= 0 ? c.nodes[corner] : r_.node(c.face, d[k][0], d[k][1]);
       }
-      emit(c, n, d, lvl, transition);
+      return n;
     };
+    std::array<std::array<Dyadic, 4>, 4> d;
+    int pieces, lvl;
     if (tc.kind == 2) {
       ++report_.template2;
-      for (int k = 0; k < 4; ++k) make({cor(k), mid(k), O, mid((k + 3) % 4)}, level + 1, 2);
+      pieces = 4;
+      lvl = level + 1;
+      for (int k = 0; k < 4; ++k) d[k] = {cor(k), mid(k), O, mid((k + 3) % 4)};
     } else {
       ++report_.template1;
       const int k = tc.corner;
       ++report_.template1_by_corner[k];
-      make({cor(k), mid(k), O, mid((k + 3) % 4)}, level, 1);
-      make({mid(k), cor(k + 1), cor(k + 2), O}, level, 1);
-      make({O, cor(k + 2), cor(k + 3), mid((k + 3) % 4)}, level, 1);
+      pieces = 3;
+      lvl = level;
+      d[0] = {cor(k), mid(k), O, mid((k + 3) % 4)};
+      d[1] = {mid(k), cor(k + 1), cor(k + 2), O};
+      d[2] = {O, cor(k + 2), cor(k + 3), mid((k + 3) % 4)};
     }
+    std::array<std::array<int, 4>, 4> n;
+    for (int p = 0; p < pieces; ++p) n[p] = ids(d[p]);
+    if (place_template_centre(r_.pos, n, pieces, r_.node(c.face, O[0], O[1]))) ++report_.template_centres_moved;
+    for (int p = 0; p < pieces; ++p) emit(c, n[p], d[p], lvl, tc.kind);
   }
 
   void finish() {
