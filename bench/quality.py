@@ -22,8 +22,10 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-CASES = [  # name, job, what
-    ("paper", "data/paper_pair.toml", "the paper's example (3 teeth, Table 3, paper's counts)"),
+CASES = [  # name, job, what[, job changes]
+    ("paper", "data/paper_pair.toml", "the paper's example (3 teeth, Table 3), the paper's smoothing (fixed, power 1)"),
+    ("paper_defaults", "data/paper_pair.toml", "the same, default smoothing (slide, power 2)",
+     ['smoothing.boundary="slide"', "smoothing.power=2"]),
     ("asymmetric", "data/asymmetric.toml", "data/asymmetric.toml (20/30 deg)"),
     ("asym_20_35", "data/quality/asym_20_35.toml", "rack-generated asymmetric 20/35 deg"),
     ("undercut", "data/undercut.toml", "data/undercut.toml (z 10, x 0, one tooth)"),
@@ -207,7 +209,8 @@ def gmsh_best(gq, loop, target, work):
         if best and best["triangles"] == 0 and best["inverted"] == 0:
             best["msh"] += ".best"
             results.append(best)
-    results.sort(key=lambda b: (b["oddy_max"], b["oddy_avg"]))
+    # Within 15 % of our count first (the size search does not always get closer), then f_O max.
+    results.sort(key=lambda b: (abs(b["elements"] - target) > 0.15 * target, b["oddy_max"], b["oddy_avg"]))
     return results
 
 
@@ -223,14 +226,14 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     only = set(a.only.split(",")) if a.only else None
     rows = []
-    for name, job, what in CASES:
+    for name, job, what, *case_sets in CASES:
         if only and name not in only:
             continue
         src = os.path.join(ROOT, job)
         d = os.path.join(a.out, name)
         os.makedirs(d, exist_ok=True)
         # The job (with --set) beside a copy of its profile CSV, if any.
-        text = edit_job(open(src).read(), a.set)
+        text = edit_job(open(src).read(), (case_sets[0] if case_sets else []) + a.set)
         m = re.search(r'profile_csv\s*=\s*"([^"]+)"', text)
         if m:
             shutil.copy(os.path.join(os.path.dirname(src), m.group(1)), os.path.join(d, os.path.basename(m.group(1))))
@@ -259,7 +262,17 @@ def main():
             sys.path.insert(0, HERE)
             from cli_speed import boundary_loop
             loop = boundary_loop(os.path.join(gd, "boundary.csv"))
-            res = gmsh_best(gq, loop, q["elements"], gd)
+            # gmsh's meshes depend on the boundary and the target count only: kept between runs
+            # (delete out/quality/NAME/gmsh to redo them).
+            cache = os.path.join(gd, "gmsh_best.json")
+            key = dict(target=q["elements"], boundary=open(os.path.join(gd, "boundary.csv")).read())
+            old = json.load(open(cache)) if os.path.exists(cache) else None
+            if old and old["key"] == key and all(os.path.exists(b["msh"]) for b in old["results"]):
+                res = sorted(old["results"], key=lambda b: (abs(b["elements"] - q["elements"]) > 0.15 * q["elements"],
+                                                            b["oddy_max"], b["oddy_avg"]))
+            else:
+                res = gmsh_best(gq, loop, q["elements"], gd)
+                json.dump(dict(key=key, results=res), open(cache, "w"))
             row["gmsh_all"] = [{k: v for k, v in b.items() if k != "msh"} for b in res]
             if res:
                 g = res[0]

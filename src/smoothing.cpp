@@ -37,6 +37,19 @@ struct Node_faces {
   struct Face { Vec2 p[4]; int kv = 0; double opp = 0; };
   std::vector<Face> f;
   int n = 0;
+  int power = 1; // the objective is the mean of f_O^power over the faces
+
+  double pw(double v) const {
+    double r = v;
+    for (int k = 1; k < power; ++k) r *= v;
+    return r;
+  }
+  // d(v^power)/dv
+  double dpw(double v) const {
+    double r = power;
+    for (int k = 1; k < power; ++k) r *= v;
+    return r;
+  }
 
   void set(const Local& L, const int* fs, int count, int v) {
     n = count;
@@ -62,7 +75,7 @@ struct Node_faces {
   }
   double objective(const Vec2& x) const {
     double s = 0;
-    for (int i = 0; i < n; ++i) s += face_oddy(i, x);
+    for (int i = 0; i < n; ++i) s += pw(face_oddy(i, x));
     return s / n;
   }
   // objective(x) < f0. The partial sums of non-negative terms never decrease (rounding is
@@ -70,7 +83,7 @@ struct Node_faces {
   bool objective_below(const Vec2& x, double f0) const {
     double s = 0;
     for (int i = 0; i < n; ++i) {
-      s += face_oddy(i, x);
+      s += pw(face_oddy(i, x));
       if (!(s / n < f0)) return false;
     }
     return s / n < f0;
@@ -93,7 +106,8 @@ struct Node_faces {
         if (c > m) { m = c; best = k; }
         fm = std::max(fm, c);
       }
-      s += fm;
+      s += pw(fm);
+      const double w = power == 1 ? 1.0 : dpw(fm);
       const int k = best, n1 = (k + 1) % 4, n2 = (k + 3) % 4;
       if (kv != k && kv != n1 && kv != n2) continue;
       const Vec2 a = p[n1] - p[k], b = p[n2] - p[k];
@@ -103,7 +117,7 @@ struct Node_faces {
       const Vec2 dNa = a * (4 * (g11 - g22)) + b * (8 * g12), dNb = b * (-4 * (g11 - g22)) + a * (8 * g12);
       const Vec2 dJa{b.y, -b.x}, dJb{-a.y, a.x};
       const double i2 = 1.0 / (2 * J * J), i3 = N / (J * J * J);
-      const Vec2 fa = dNa * i2 - dJa * i3, fb = dNb * i2 - dJb * i3;
+      const Vec2 fa = (dNa * i2 - dJa * i3) * w, fb = (dNb * i2 - dJb * i3) * w;
       if (kv == k) g += -(fa + fb);
       else if (kv == n1) g += fa;
       else g += fb;
@@ -189,6 +203,8 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   }
   Local L{faces, pos};
   Node_faces NF;
+  if (o.power < 1 || o.power > 16) throw Error("smoothing power = " + std::to_string(o.power) + ": must be within 1..16");
+  NF.power = o.power;
   auto stats = [&] {
     double s = 0, mx = 0;
     for (std::size_t f = 0; f < faces.size(); ++f) { const double q = L.face_oddy(static_cast<int>(f), -1, {}); s += q; mx = std::max(mx, q); }

@@ -17,7 +17,12 @@ TEST_CASE("smoothing: the paper's refined example improves sweep by sweep, stays
   Mesh& m = run.mesh();
   std::vector<Point_3> before;
   for (Vertex_index v : m.vertices()) before.push_back(m.point(v));
-  const Smoothing_report r = smooth_oddy(m, run.base.section, {});
+  // The paper's settings (section 4): inner nodes only, the average f_O at the node, whose
+  // average over the mesh then falls sweep by sweep (not so with power 2 or sliding nodes).
+  Smoothing_options paper;
+  paper.boundary = Boundary_motion::fixed;
+  paper.power = 1;
+  const Smoothing_report r = smooth_oddy(m, run.base.section, paper);
   REQUIRE(r.oddy_avg.size() == static_cast<std::size_t>(r.sweeps_done + 1));
   CHECK(r.sweeps_done == 10);
   for (std::size_t i = 1; i < r.oddy_avg.size(); ++i) CHECK(r.oddy_avg[i] <= r.oddy_avg[i - 1]);
@@ -140,4 +145,50 @@ TEST_CASE("smoothing: CGAL named parameters set the sweeps and pin constrained v
   CHECK(moved_free > 0);
   CHECK(rc.free_nodes + n_pinned <= c.number_of_vertices());
   CHECK(check_mesh(c).inverted == 0);
+}
+
+// The goal of issue 11 for the paper's example (three teeth, Table 3, 10 sweeps) with the default
+// smoothing (sliding boundary, power 2): f_O max <= 3, min scaled Jacobian >= 0.5, all quads, valid.
+// (The average goal, 0.30, is not reached: 0.64; bench/quality.py and README.)
+TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 3 and scaled Jacobian 0.5", "[smoothing]") {
+  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  Run_options o;
+  o.smooth = false;
+  Mesh_run run = run_mesh(job, o);
+  Mesh& m = run.mesh();
+  const Smoothing_options defaults;
+  CHECK(defaults.boundary == Boundary_motion::slide);
+  CHECK(defaults.power == 2);
+  const Smoothing_report r = smooth_oddy(m, run.base.section, defaults);
+  CHECK(r.sliding_nodes > 0);
+  const Quality_summary q = compute_quality(m);
+  CHECK(q.elements == 1793);
+  CHECK(q.triangles == 0);
+  CHECK(q.inverted == 0);
+  CHECK(q.oddy_max <= 3.0);
+  CHECK(q.oddy_avg < 0.7);
+  CHECK(q.scaled_jacobian_min >= 0.5);
+  CHECK(check_mesh(m).inverted == 0);
+}
+
+TEST_CASE("smoothing: power weighs the worst element: the largest f_O falls from power 1 to 2", "[smoothing]") {
+  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  Run_options o;
+  o.smooth = false;
+  const Mesh_run run = run_mesh(job, o);
+  double max_by_power[3] = {0, 0, 0};
+  for (int p : {1, 2}) {
+    Mesh m = run.mesh();
+    Smoothing_options so;
+    so.boundary = Boundary_motion::fixed;
+    so.power = p;
+    smooth_oddy(m, run.base.section, so);
+    max_by_power[p] = compute_quality(m).oddy_max;
+    CHECK(check_mesh(m).inverted == 0);
+  }
+  CHECK(max_by_power[2] < 0.8 * max_by_power[1]);
+  Mesh m = run.mesh();
+  Smoothing_options bad;
+  bad.power = 0;
+  CHECK_THROWS_AS(smooth_oddy(m, run.base.section, bad), Error);
 }

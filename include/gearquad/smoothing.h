@@ -1,8 +1,8 @@
 // gearquad, stage 7: optimization-based smoothing with Oddy's metric (paper §4).
 //
 // Each free node in turn (Gauss-Seidel sweeps) moves by the modified Newton step
-// x <- x - alpha H^-1 G on its local objective, the average f_O of the elements around it
-// (Knupp's local approach): G analytic (the active corner of each element), H by central
+// x <- x - alpha H^-1 G on its local objective, the mean of f_O^power of the elements around
+// it (Knupp's local approach; power 1 is the paper's average, the default 2): G analytic (the active corner of each element), H by central
 // differences of G and made positive definite (eigenvalues clamped), alpha halved until the
 // step lowers the objective and no adjacent element inverts (exact orientation test).
 #pragma once
@@ -34,7 +34,7 @@ Smoothing_report smooth_oddy(Mesh& mesh, const Section& section, const Smoothing
 ///                                    that stay where they are (default: none)
 /// e.g. smooth_oddy(mesh, section, CGAL::parameters::number_of_iterations(5)
 ///                                     .vertex_is_constrained_map(pinned));
-/// Boundary nodes stay fixed; for sliding ones use the Smoothing_options overload.
+/// Everything else as Smoothing_options' defaults (boundary nodes slide, power 2).
 template <class NamedParameters>
 Smoothing_report smooth_oddy(Mesh& mesh, const Section& section, const NamedParameters& np) {
   using CGAL::parameters::choose_parameter;

@@ -14,7 +14,13 @@ enum class Boundary_motion {
 struct Smoothing_options {
   int sweeps = 10;                 ///< Gauss-Seidel sweeps (the paper uses 10)
   double tolerance = 1e-9;         ///< stop when no node moved more than this fraction of its element size
-  Boundary_motion boundary = Boundary_motion::fixed;
+  /// Default slide: boundary nodes pinned at their places keep the worst elements of the paper's
+  /// example (f_O 9.3 fixed, 5.1 sliding). The paper (section 4) moves inner nodes only: fixed.
+  Boundary_motion boundary = Boundary_motion::slide;
+  /// The node's objective: the mean of f_O^power over its elements. 1 is the paper's average,
+  /// which lets one bad corner survive beside good ones; 2 (the default) weighs the worst
+  /// element more (README, "Mesh quality"); higher powers raise the average again.
+  int power = 2;
   /// Vertices (by Vertex_index::idx()) that must not move, beside the fixed boundary; empty: none.
   std::function<bool(std::size_t vertex)> is_constrained;
 };

@@ -216,13 +216,15 @@ Job read_job(const std::string& path) {
           "elements across the contact width; 0 turns it off");
     }
     if (const auto* sm = find_key(root, "smoothing")) {
-      check_keys(*sm, "smoothing", {"sweeps", "tolerance", "boundary"});
+      check_keys(*sm, "smoothing", {"sweeps", "tolerance", "boundary", "power"});
       job.smoothing_enabled = true;
       get(*sm, "smoothing", "sweeps", job.smoothing.sweeps, 0, max_sweeps,
           "each sweep moves every free node once; the paper uses 10");
       get(*sm, "smoothing", "tolerance", job.smoothing.tolerance, at_least_zero(1.0, ""),
           "a fraction of the element size");
-      std::string b = "fixed";
+      get(*sm, "smoothing", "power", job.smoothing.power, 1, 16,
+          "the node's objective is the mean of f_O^power over its elements; 1 is the paper's average");
+      std::string b = job.smoothing.boundary == Boundary_motion::slide ? "slide" : "fixed";
       get(*sm, "smoothing", "boundary", b);
       if (b == "fixed") job.smoothing.boundary = Boundary_motion::fixed;
       else if (b == "slide") job.smoothing.boundary = Boundary_motion::slide;
