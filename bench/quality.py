@@ -139,7 +139,10 @@ def worst_panel(quads, x0, label):
     half = 3.0 * size
     sc = 150.0 / half
     tr = lambda p: (x0 + 150 + (p[0] - cx) * sc, 170 - (p[1] - cy) * sc)
-    out = ['<g><rect x="%g" y="20" width="300" height="300" fill="white" stroke="#888"/>' % x0]
+    cid = "c%d" % x0
+    out = ['<clipPath id="%s"><rect x="%g" y="20" width="300" height="300"/></clipPath>' % (cid, x0),
+           '<rect x="%g" y="20" width="300" height="300" fill="white" stroke="#888"/>' % x0,
+           '<g clip-path="url(#%s)">' % cid]
     clip = lambda q: any(abs(p[0] - cx) < 1.3 * half and abs(p[1] - cy) < 1.3 * half for p in q)
     for k, q in enumerate(quads):
         if not clip(q):
@@ -147,10 +150,10 @@ def worst_panel(quads, x0, label):
         pts = " ".join("%.2f,%.2f" % tr(p) for p in q)
         fill = "#e33" if k == i else "#dde8f5"
         out.append('<polygon points="%s" fill="%s" stroke="#234" stroke-width="0.6"/>' % (pts, fill))
-    f = oddy(w)
-    out.append('<text x="%g" y="14" font-size="11" font-family="sans-serif">%s: worst f_O %.3g at (%.3f, %.3f) mm</text>'
-               % (x0, label, f, cx, cy))
     out.append("</g>")
+    f = oddy(w)
+    out.append('<text x="%g" y="14" font-size="9" font-family="sans-serif">%s: worst f_O %.3g at (%.2f, %.2f) mm</text>'
+               % (x0, label, f, cx, cy))
     return out, (cx, cy, f)
 
 
