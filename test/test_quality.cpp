@@ -1,7 +1,9 @@
 #include "test_common.h"
 
 #include "gearquad/error.h"
+#include "gearquad/mesh_checks.h"
 #include "gearquad/mesh_readers.h"
+#include "gearquad/pipeline.h"
 #include "gearquad/quality.h"
 
 #include <fstream>
@@ -76,4 +78,28 @@ TEST_CASE("quality: readers for .msh 2.2 / 4.1, .inp and .vtu", "[quality]") {
   CHECK_THROWS_WITH(read_mesh_file(dir + "/bad.inp"), Catch::Contains("bad.inp:4") && Catch::Contains("node 2"));
   CHECK_THROWS_WITH(read_mesh_file(dir + "/none.msh"), Catch::Contains("cannot open"));
   CHECK_THROWS_WITH(read_mesh_file(dir + "/x.stl"), Catch::Contains("unknown mesh format"));
+}
+
+// The tooth families of bench/quality.py (rack-generated and CSV teeth), as shipped: each meshes
+// validly with the default smoothing, all quads, and no worse than measured when the defaults
+// were chosen (README, "Mesh quality"; bounds about 1.3x the measured f_O max, so that a
+// regression shows and rounding does not).
+TEST_CASE("quality: the benchmark's tooth families mesh validly within their measured quality", "[quality]") {
+  struct Case { const char* job; double max_oddy, min_sj; };
+  const Case cases[] = {{"quality/asym_20_35.toml", 47, 0.3},   {"quality/undercut_z8.toml", 5, 0.5},
+                        {"quality/shifted_pinion.toml", 25, 0.35}, {"quality/high_addendum.toml", 23, 0.4},
+                        {"profiles/cycloidal.toml", 13, 0.4},    {"profiles/tip_relief.toml", 23, 0.4},
+                        {"profiles/chamfered.toml", 16, 0.4},    {"profiles/asymmetric.toml", 19, 0.35}};
+  for (const Case& c : cases) {
+    INFO(c.job);
+    const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/" + c.job);
+    const Mesh_run run = run_mesh(job, Run_options{});
+    REQUIRE(run.smoothing);
+    const Validity v = check_mesh(run.mesh());
+    CHECK(v.inverted == 0);
+    CHECK(v.conformal);
+    CHECK(run.quality.triangles == 0);
+    CHECK(run.quality.oddy_max < c.max_oddy);
+    CHECK(run.quality.scaled_jacobian_min > c.min_sj);
+  }
 }
