@@ -175,7 +175,17 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     for (std::size_t f = 0; f < faces.size(); ++f) for (int v : faces[f]) adj[fill[v]++] = static_cast<int>(f);
   }
   // Free and sliding nodes; sliding ones keep their curve and the t-range between neighbours.
-  struct Slide { int curve = -1, tooth = 0; double t = 0, lo = 0, hi = 1; };
+  struct Slide { int curve = -1, tooth = 0; double t = 0, lo = 0, hi = 1; int slot = -1; };
+  // The curves the sliding nodes move on, made (and rotated to their tooth) once, not per move.
+  std::vector<Curve> curves;
+  std::vector<std::pair<int, int>> curve_keys;
+  auto curve_slot = [&](int tooth, int curve) {
+    for (std::size_t i = 0; i < curve_keys.size(); ++i)
+      if (curve_keys[i] == std::make_pair(tooth, curve)) return static_cast<int>(i);
+    curve_keys.emplace_back(tooth, curve);
+    curves.push_back(section.curve(tooth, static_cast<Boundary_curve>(curve)));
+    return static_cast<int>(curves.size()) - 1;
+  };
   std::vector<Slide> slide(nv);
   std::vector<char> kind(nv, 0); // 0 fixed, 1 free, 2 sliding
   for (Vertex_index v : m.vertices()) {
@@ -197,7 +207,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       if (tn < b.t) lo = std::max(lo, tn); else hi = std::min(hi, tn);
     }
     if (!ok || lo < 0 || hi > 1) continue;
-    slide[v.idx()] = {b.curve, b.tooth, b.t, lo, hi};
+    slide[v.idx()] = {b.curve, b.tooth, b.t, lo, hi, curve_slot(b.tooth, b.curve)};
     kind[v.idx()] = 2;
     ++rep.sliding_nodes;
   }
@@ -265,9 +275,11 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         }
       } else {
         Slide& s = slide[vi];
-        const Curve c = section.curve(s.tooth, static_cast<Boundary_curve>(s.curve));
+        const Curve& c = curves[s.slot];
+        const double length = c.length();
         auto at = [&](double t) { return c.point(t); };
-        auto dfdt = [&](double t) { return dot(NF.gradient(at(t)), c.tangent(t)) * c.length(); };
+        // One sample gives the point and the tangent (the same values as point(t), tangent(t)).
+        auto dfdt = [&](double t) { const Curve_sample cs = c.sample(t); return dot(NF.gradient(cs.point), cs.tangent) * length; };
         const double dt = 1e-6 * (s.hi - s.lo);
         const double g = dfdt(s.t);
         const double hh = (dfdt(std::min(s.hi, s.t + dt)) - dfdt(std::max(s.lo, s.t - dt))) / (2 * dt);
