@@ -37,6 +37,19 @@ struct Node_faces {
   struct Face { Vec2 p[4]; int kv = 0; double opp = 0; };
   std::vector<Face> f;
   int n = 0;
+  int power = 1; // the objective is the mean of f_O^power over the faces
+
+  double pw(double v) const {
+    double r = v;
+    for (int k = 1; k < power; ++k) r *= v;
+    return r;
+  }
+  // d(v^power)/dv
+  double dpw(double v) const {
+    double r = power;
+    for (int k = 1; k < power; ++k) r *= v;
+    return r;
+  }
 
   void set(const Local& L, const int* fs, int count, int v) {
     n = count;
@@ -62,7 +75,7 @@ struct Node_faces {
   }
   double objective(const Vec2& x) const {
     double s = 0;
-    for (int i = 0; i < n; ++i) s += face_oddy(i, x);
+    for (int i = 0; i < n; ++i) s += pw(face_oddy(i, x));
     return s / n;
   }
   // objective(x) < f0. The partial sums of non-negative terms never decrease (rounding is
@@ -70,7 +83,7 @@ struct Node_faces {
   bool objective_below(const Vec2& x, double f0) const {
     double s = 0;
     for (int i = 0; i < n; ++i) {
-      s += face_oddy(i, x);
+      s += pw(face_oddy(i, x));
       if (!(s / n < f0)) return false;
     }
     return s / n < f0;
@@ -93,7 +106,8 @@ struct Node_faces {
         if (c > m) { m = c; best = k; }
         fm = std::max(fm, c);
       }
-      s += fm;
+      s += pw(fm);
+      const double w = power == 1 ? 1.0 : dpw(fm);
       const int k = best, n1 = (k + 1) % 4, n2 = (k + 3) % 4;
       if (kv != k && kv != n1 && kv != n2) continue;
       const Vec2 a = p[n1] - p[k], b = p[n2] - p[k];
@@ -103,7 +117,7 @@ struct Node_faces {
       const Vec2 dNa = a * (4 * (g11 - g22)) + b * (8 * g12), dNb = b * (-4 * (g11 - g22)) + a * (8 * g12);
       const Vec2 dJa{b.y, -b.x}, dJb{-a.y, a.x};
       const double i2 = 1.0 / (2 * J * J), i3 = N / (J * J * J);
-      const Vec2 fa = dNa * i2 - dJa * i3, fb = dNb * i2 - dJb * i3;
+      const Vec2 fa = (dNa * i2 - dJa * i3) * w, fb = (dNb * i2 - dJb * i3) * w;
       if (kv == k) g += -(fa + fb);
       else if (kv == n1) g += fa;
       else g += fb;
@@ -161,7 +175,17 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     for (std::size_t f = 0; f < faces.size(); ++f) for (int v : faces[f]) adj[fill[v]++] = static_cast<int>(f);
   }
   // Free and sliding nodes; sliding ones keep their curve and the t-range between neighbours.
-  struct Slide { int curve = -1, tooth = 0; double t = 0, lo = 0, hi = 1; };
+  struct Slide { int curve = -1, tooth = 0; double t = 0, lo = 0, hi = 1; int slot = -1; };
+  // The curves the sliding nodes move on, made (and rotated to their tooth) once, not per move.
+  std::vector<Curve> curves;
+  std::vector<std::pair<int, int>> curve_keys;
+  auto curve_slot = [&](int tooth, int curve) {
+    for (std::size_t i = 0; i < curve_keys.size(); ++i)
+      if (curve_keys[i] == std::make_pair(tooth, curve)) return static_cast<int>(i);
+    curve_keys.emplace_back(tooth, curve);
+    curves.push_back(section.curve(tooth, static_cast<Boundary_curve>(curve)));
+    return static_cast<int>(curves.size()) - 1;
+  };
   std::vector<Slide> slide(nv);
   std::vector<char> kind(nv, 0); // 0 fixed, 1 free, 2 sliding
   for (Vertex_index v : m.vertices()) {
@@ -183,12 +207,14 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       if (tn < b.t) lo = std::max(lo, tn); else hi = std::min(hi, tn);
     }
     if (!ok || lo < 0 || hi > 1) continue;
-    slide[v.idx()] = {b.curve, b.tooth, b.t, lo, hi};
+    slide[v.idx()] = {b.curve, b.tooth, b.t, lo, hi, curve_slot(b.tooth, b.curve)};
     kind[v.idx()] = 2;
     ++rep.sliding_nodes;
   }
   Local L{faces, pos};
   Node_faces NF;
+  if (o.power < 1 || o.power > 16) throw Error("smoothing power = " + std::to_string(o.power) + ": must be within 1..16");
+  NF.power = o.power;
   auto stats = [&] {
     double s = 0, mx = 0;
     for (std::size_t f = 0; f < faces.size(); ++f) { const double q = L.face_oddy(static_cast<int>(f), -1, {}); s += q; mx = std::max(mx, q); }
@@ -249,9 +275,11 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         }
       } else {
         Slide& s = slide[vi];
-        const Curve c = section.curve(s.tooth, static_cast<Boundary_curve>(s.curve));
+        const Curve& c = curves[s.slot];
+        const double length = c.length();
         auto at = [&](double t) { return c.point(t); };
-        auto dfdt = [&](double t) { return dot(NF.gradient(at(t)), c.tangent(t)) * c.length(); };
+        // One sample gives the point and the tangent (the same values as point(t), tangent(t)).
+        auto dfdt = [&](double t) { const Curve_sample cs = c.sample(t); return dot(NF.gradient(cs.point), cs.tangent) * length; };
         const double dt = 1e-6 * (s.hi - s.lo);
         const double g = dfdt(s.t);
         const double hh = (dfdt(std::min(s.hi, s.t + dt)) - dfdt(std::max(s.lo, s.t - dt))) / (2 * dt);
