@@ -62,6 +62,11 @@ add_library(gearquad
   src/fe/calculix.cpp
   src/fe/results.cpp
   src/fe/plots.cpp
+  src/cycle/plan.cpp
+  src/cycle/position.cpp
+  src/cycle/json.cpp
+  src/cycle/run.cpp
+  src/cycle/plots.cpp
   src/writers.cpp
   src/writers/vtu.cpp
   src/writers/msh.cpp
@@ -95,7 +100,8 @@ if(GEARQUAD_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(gearquad_cli tools/gearquad.cpp tools/cmd_mesh.cpp tools/cmd_model.cpp tools/cmd_quality.cpp
-                            tools/report_json.cpp tools/sweep.cpp)
+                            tools/report_json.cpp tools/sweep.cpp
+                            tools/cmd_cycle.cpp)
   set_target_properties(gearquad_cli PROPERTIES OUTPUT_NAME gearquad)
   target_link_libraries(gearquad_cli PRIVATE gearquad CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(gearquad_cli PRIVATE -Wall -Wextra)

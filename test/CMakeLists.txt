@@ -6,6 +6,8 @@ target_link_libraries(gearquad_test_main PUBLIC Catch2::Catch2)
 set(GEARQUAD_TESTS test_curve test_geometry test_profile test_job test_decomposition test_seeds
     test_base_mesh test_refinement test_level_fields test_quality test_smoothing test_argyris test_fe_model
     test_calculix test_hertz_discs test_hertz test_pair_analysis test_pair_model test_writers test_pipeline)
+# The mesh cycle (issue 12).
+list(APPEND GEARQUAD_TESTS test_cycle)
 foreach(t ${GEARQUAD_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE gearquad gearquad_test_main)

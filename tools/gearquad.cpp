@@ -1,5 +1,6 @@
 // The gearquad command-line program.
 #include "cli_common.h"
+#include "cmd_cycle.h"
 #include "huge_pages.h"
 #include "progress.h"
 
@@ -116,6 +117,10 @@ int main(int argc, char** argv) {
   sweep->add_option("--jobs", jobs, "Worker threads (default: all cores)")->check(CLI::Range(0, 256));
   sweep->add_option("--gear", o.gear, "Gear of a pair: 1 or 2")->check(CLI::Range(1, 2));
 
+  // gearquad cycle (cmd_cycle.cpp)
+  Cycle_args cycle_args;
+  auto* cycle = add_cycle_command(app, cycle_args);
+
   app.set_version_flag("--version", std::string("gearquad ") + gearquad::version());
   try {
     app.parse(argc, argv);
@@ -134,6 +139,7 @@ int main(int argc, char** argv) {
     if (*model) return cmd_model(job, dir, dialect, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet);
     if (*solve) return cmd_solve(job, dir, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet);
     if (*sweep) return run_sweep(job, vary, csv, jobs, o.gear);
+    if (*cycle) return cmd_cycle(cycle_args);
   } catch (const std::exception& e) {
     std::cerr << "gearquad: error: " << e.what() << '\n';
     return 1;

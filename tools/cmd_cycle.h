@@ -1,0 +1,22 @@
+// gearquad cycle: the pair through the mesh cycle (cycle.h).
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+namespace gearquad::cli {
+
+struct Cycle_args {
+  std::string job, dir;
+  int positions = 24, jobs = 1, threads = 1;
+  std::optional<double> from, to;
+  std::string ccx = "ccx";
+  bool job_contact = false, quiet = false;
+};
+
+/// Adds the `cycle` subcommand to the app, filling `a`.
+CLI::App* add_cycle_command(CLI::App& app, Cycle_args& a);
+int cmd_cycle(const Cycle_args& a);
+
+} // namespace gearquad::cli
