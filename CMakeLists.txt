@@ -67,6 +67,7 @@ add_library(gearquad
   src/cycle/json.cpp
   src/cycle/run.cpp
   src/cycle/plots.cpp
+  src/cycle/plan_jobs.cpp
   src/writers.cpp
   src/writers/vtu.cpp
   src/writers/msh.cpp

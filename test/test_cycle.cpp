@@ -92,9 +92,9 @@ TEST_CASE("cycle: bad ranges are refused with the option named", "[cycle]") {
 
 TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2 equals --jobs 1", "[cycle][ccx]") {
   Job job = paper_job();
-  job.smoothing_enabled = false;      // coarse and quick: the figures, not the mesh quality, are tested
-  job.model.contact_elements = 8;
-  const Cycle_options o = short_cycle(plan_cycle(job, Cycle_options{}));
+  job.smoothing_enabled = false; // coarse and quick: the figures, not the mesh quality, are tested
+  Cycle_options o = short_cycle(plan_cycle(job, Cycle_options{}));
+  o.automatic_contact = false;   // the job's level-4 circle at every contact (Table 4's Proposed), not the finer automatic one
   const std::string base = std::string(GEARQUAD_BINARY_DIR) + "/test_cycle_out";
   std::filesystem::remove_all(base);
   Cycle_options o2 = o, o1 = o;
@@ -106,11 +106,12 @@ TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2
   for (const Cycle_position& p : par.positions) {
     INFO("position " << p.index << ": " << p.error);
     REQUIRE(p.ok);
-    // The pairs carry the torque: sum F_i lever1_i / T = 1 within the integral's 3 %.
+    // The pairs carry the torque: sum F_i lever1_i / T = 1 within 4 % (the integral of CalculiX's
+    // nodal pressure reads 1.5-3 % high, README "Force balance").
     double shares = 0, torque_shares = 0;
     for (const Cycle_pair& q : p.pairs) { shares += q.share; torque_shares += q.torque_share; }
     CHECK(shares == Approx(1.0).epsilon(1e-12));
-    CHECK(std::abs(torque_shares - 1.0) < 0.03);
+    CHECK(std::abs(torque_shares - 1.0) < 0.04);
     // Gear 2's rim reaction balances the torque the contacts transmit.
     CHECK(std::abs(p.torque_balance_error) < 0.005);
     CHECK(p.te_loaded_um > 0);
@@ -120,7 +121,7 @@ TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2
   // Double, single, double contact: shares about 0.5 / 1 / 0.5.
   CHECK(par.positions[0].pairs.size() == 2);
   REQUIRE(par.positions[1].pairs.size() == 1);
-  CHECK(par.positions[1].pairs[0].torque_share == Approx(1.0).margin(0.03));
+  CHECK(par.positions[1].pairs[0].torque_share == Approx(1.0).margin(0.04));
   CHECK(par.positions[2].pairs.size() == 2);
   for (std::size_t i : {0, 2})
     for (const Cycle_pair& q : par.positions[i].pairs) {

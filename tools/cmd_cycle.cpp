@@ -5,10 +5,15 @@
 
 #include "gearquad/cycle.h"
 #include "gearquad/error.h"
+#include "gearquad/version.h"
 #include "gearquad/writers.h"
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 namespace gearquad::cli {
@@ -16,8 +21,8 @@ namespace gearquad::cli {
 CLI::App* add_cycle_command(CLI::App& app, Cycle_args& a) {
   auto* c = app.add_subcommand("cycle", "The pair through the mesh cycle: a CalculiX solve at each position; cycle.csv, "
                                         "cycle.json, transmission error, load sharing, pressure and root stress pictures, cycle.pvd");
-  c->add_option("job", a.job, "Job file (TOML) describing a pair")->required();
-  c->add_option("-o,--output", a.dir, "Output directory (positions in DIR/pos_XXX)")->required();
+  c->add_option("job", a.job, "Job file (TOML) describing a pair (not with --collect)");
+  c->add_option("-o,--output", a.dir, "Output directory (positions in DIR/pos_XXX)");
   c->add_option("--positions", a.positions, "Number of positions (default 24: one pitch and a margin)")->check(CLI::Range(1, 10000));
   c->add_option("--from", a.from, "Gear-1 rotation of the first position, deg (as [refinement] rotation)");
   c->add_option("--to", a.to, "Gear-1 rotation of the last position, deg");
@@ -27,10 +32,54 @@ CLI::App* add_cycle_command(CLI::App& app, Cycle_args& a) {
   c->add_flag("--job-contact", a.job_contact,
               "Keep the job's [model] contact_level/contact_radius circle instead of the automatic contact refinement");
   c->add_flag("--quiet", a.quiet, "Print nothing but errors");
+  c->add_flag("--plan", a.plan,
+              "Write one CalculiX deck per position, tasks.txt, run_parallel.sh (GNU parallel) and cycle.sbatch (Slurm array) "
+              "instead of solving");
+  c->add_option("--collect", a.collect, "Read the results of a plan's positions in DIR (solved elsewhere) and write the cycle's outputs there");
   return c;
 }
 
-int cmd_cycle(const Cycle_args& a) {
+namespace {
+
+// The plan's settings, so that --collect DIR rebuilds the same models.
+std::string plan_json(const Cycle_args& a) {
+  nlohmann::ordered_json j = {{"gearquad_version", version()},
+                              {"job", std::filesystem::absolute(a.job).lexically_normal().string()},
+                              {"positions", a.positions}, {"threads", a.threads}, {"ccx", a.ccx}, {"job_contact", a.job_contact}};
+  j["from"] = a.from ? nlohmann::ordered_json(*a.from) : nlohmann::ordered_json(nullptr);
+  j["to"] = a.to ? nlohmann::ordered_json(*a.to) : nlohmann::ordered_json(nullptr);
+  return j.dump(2) + "\n";
+}
+
+Cycle_args from_plan(const Cycle_args& given) {
+  const std::string path = given.collect + "/plan.json";
+  std::ifstream in(path);
+  if (!in) throw Error("--collect " + given.collect + ": no plan.json there (made by gearquad cycle JOB -o DIR --plan)");
+  nlohmann::json j;
+  try {
+    in >> j;
+    Cycle_args a = given;
+    a.dir = given.collect;
+    a.job = j.at("job").get<std::string>();
+    a.positions = j.at("positions").get<int>();
+    a.threads = j.at("threads").get<int>();
+    a.ccx = j.at("ccx").get<std::string>();
+    a.job_contact = j.at("job_contact").get<bool>();
+    if (!j.at("from").is_null()) a.from = j.at("from").get<double>();
+    if (!j.at("to").is_null()) a.to = j.at("to").get<double>();
+    return a;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path + " is not a plan of gearquad cycle (" + e.what() + "): plan again");
+  }
+}
+
+} // namespace
+
+int cmd_cycle(const Cycle_args& given) {
+  if (!given.collect.empty() && given.plan) throw Error("cycle: --plan and --collect exclude each other");
+  if (given.collect.empty() && (given.job.empty() || given.dir.empty()))
+    throw Error("cycle: give the job and -o DIR (or --collect DIR of a plan)");
+  const Cycle_args a = given.collect.empty() ? given : from_plan(given);
   const Job job = read_job(a.job);
   Cycle_options o;
   o.positions = a.positions;
@@ -40,8 +89,16 @@ int cmd_cycle(const Cycle_args& a) {
   o.ccx.program = a.ccx;
   o.ccx.threads = a.threads;
   o.automatic_contact = !a.job_contact;
-  require_ccx(o.ccx);
+  o.collect_only = !a.collect.empty();
   make_dir(a.dir);
+  if (a.plan) {
+    const Cycle_setup s = write_cycle_plan(job, o, a.dir);
+    write_file_atomic(a.dir + "/plan.json", plan_json(a));
+    std::printf("gearquad cycle --plan: %zu positions; wrote %s/pos_XXX/model.inp, tasks.txt, run_parallel.sh, cycle.sbatch, "
+                "plan.json; then: gearquad cycle --collect %s\n", s.rotations.size(), a.dir.c_str(), a.dir.c_str());
+    return 0;
+  }
+  if (!o.collect_only) require_ccx(o.ccx);
   auto report = [&](const Cycle_position& p, std::size_t done, std::size_t total) {
     if (a.quiet && p.ok) return;
     char b[256];

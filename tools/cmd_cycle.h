@@ -13,6 +13,8 @@ struct Cycle_args {
   std::optional<double> from, to;
   std::string ccx = "ccx";
   bool job_contact = false, quiet = false;
+  bool plan = false;           ///< write the decks and task lists only
+  std::string collect;         ///< DIR of a plan: read its ccx results
 };
 
 /// Adds the `cycle` subcommand to the app, filling `a`.

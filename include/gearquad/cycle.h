@@ -40,6 +40,9 @@ struct Cycle_options {
   /// Use the automatic contact refinement ([model] contact_elements) at every contact even when
   /// the job gives [model] contact_level and contact_radius (a circle at Q sized for one position).
   bool automatic_contact = true;
+  /// Read the ccx results a --plan run left in each position's directory (made elsewhere: GNU
+  /// parallel, Slurm) instead of running ccx; the planned model.inp must be this position's deck.
+  bool collect_only = false;
 };
 
 /// The cycle from the geometry alone: positions, section, single-contact limits, unloaded TE.
@@ -151,6 +154,13 @@ std::string cycle_pvd(const Cycle_result& r);
 /// Plots against the roll angle, single-contact limits marked: "te", "load_share",
 /// "contact_pressure", "root_stress", "mesh_stiffness".
 std::string cycle_svg(const Cycle_result& r, const std::string& what);
+
+/// For running the positions elsewhere: DIR/pos_XXX/model.inp (self-contained CalculiX decks),
+/// DIR/tasks.txt (one shell line per position: cd there, run ccx with options.ccx's program and
+/// threads), DIR/run_parallel.sh (GNU parallel over the tasks; extra arguments such as
+/// --sshloginfile go to parallel) and DIR/cycle.sbatch (a Slurm array job, one task per position).
+/// Then run_cycle with collect_only (gearquad cycle --collect) reads the results.
+Cycle_setup write_cycle_plan(const Job& job, const Cycle_options& options, const std::string& dir);
 
 /// Position i's directory name under DIR: pos_000, pos_001, ...
 std::string cycle_position_dir(std::size_t i);

@@ -117,6 +117,9 @@ struct Fe_results {
 /// results are incomplete; nothing is returned half-read.
 /// `ccx` chooses the program and its thread count (calculix.h).
 Fe_results solve_with_calculix(const Fe_model& model, const std::string& dir, const Ccx_options& ccx = {});
+/// The reading half of solve_with_calculix: DIR/model.frd and model.dat of a ccx run of
+/// write_inp(model, Dialect::calculix) made elsewhere (a cluster); `log` is kept as ccx_log.
+Fe_results read_calculix_results(const Fe_model& model, const std::string& dir, const std::string& log = "");
 
 /// One gear's results as an ASCII VTK unstructured grid (ParaView): point data displacement
 /// (3 components, z = 0), stress (6: xx, yy, zz, xy, yz, zx), von_mises, max_principal,

@@ -115,6 +115,25 @@ bool reusable(const std::string& dir, const std::string& hash, Cycle_position& P
   }
 }
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The results of a planned position: its deck must be the one this job makes there.
+Fe_results collected_results(const Fe_model& fm, const std::string& dir, const std::string& hash) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(dir + "/model.inp"))
+    throw Error("no planned deck " + dir + "/model.inp: run gearquad cycle --plan with this job first");
+  if (deck_hash(read_text(dir + "/model.inp")) != hash)
+    throw Error(dir + "/model.inp is not this job's model at this position (planned with another job, option or version): plan again");
+  if (!fs::exists(dir + "/model.frd") || !fs::exists(dir + "/model.dat"))
+    throw Error("no CalculiX results in " + dir + " (model.frd, model.dat): run this position's line of tasks.txt");
+  return read_calculix_results(fm, dir, fs::exists(dir + "/ccx.log") ? read_text(dir + "/ccx.log") : "");
+}
+
 } // namespace
 
 Cycle_position run_cycle_position(const Job& job, const Cycle_setup& s, std::size_t i, const std::string& dir,
@@ -140,8 +159,8 @@ Cycle_position run_cycle_position(const Job& job, const Cycle_setup& s, std::siz
   std::error_code ec;
   std::filesystem::remove(dir + "/results.json", ec); // a stale one must not survive a failed solve
   t = Clock::now();
-  const Fe_results res = solve_with_calculix(fm, dir, o.ccx);
-  P.seconds_ccx = since(t);
+  const Fe_results res = o.collect_only ? collected_results(fm, dir, hash) : solve_with_calculix(fm, dir, o.ccx);
+  P.seconds_ccx = o.collect_only ? 0.0 : since(t); // a planned run's ccx time is the scheduler's
   evaluate(fm, res, s, P);
   P.ok = true;
   write_files_atomic({{dir + "/results_gear1.vtu", results_vtu(fm, res, 0)}, {dir + "/results_gear2.vtu", results_vtu(fm, res, 1)}});

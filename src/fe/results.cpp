@@ -176,7 +176,10 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const 
   if (ec) throw Error("cannot create '" + dir + "': " + ec.message());
   write_file_atomic(dir + "/model.inp", write_inp(m, Dialect::calculix));
   for (const char* ext : {".frd", ".dat", ".sta", ".cvg"}) std::filesystem::remove(dir + "/model" + ext, ec);
-  const std::string log = run_ccx(dir, "model", ccx);
+  return read_calculix_results(m, dir, run_ccx(dir, "model", ccx));
+}
+
+Fe_results read_calculix_results(const Fe_model& m, const std::string& dir, const std::string& log) {
   std::vector<std::string> frd;
   try {
     frd = read_lines(dir + "/model.frd");
