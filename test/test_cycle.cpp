@@ -92,9 +92,12 @@ TEST_CASE("cycle: bad ranges are refused with the option named", "[cycle]") {
 
 TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2 equals --jobs 1", "[cycle][ccx]") {
   Job job = paper_job();
-  job.smoothing_enabled = false; // coarse and quick: the figures, not the mesh quality, are tested
-  Cycle_options o = short_cycle(plan_cycle(job, Cycle_options{}));
-  o.automatic_contact = false;   // the job's level-4 circle at every contact (Table 4's Proposed), not the finer automatic one
+  // Coarse and quick: the automatic contact refinement with 6 elements across the contact (half
+  // the default), no smoothing. (The job's level-4 circle at every contact is too coarse at the
+  // double-contact positions: the pressure integral then misses 6-17 % of the torque.)
+  job.smoothing_enabled = false;
+  job.model.contact_elements = 6;
+  const Cycle_options o = short_cycle(plan_cycle(job, Cycle_options{}));
   const std::string base = std::string(GEARQUAD_BINARY_DIR) + "/test_cycle_out";
   std::filesystem::remove_all(base);
   Cycle_options o2 = o, o1 = o;
@@ -106,12 +109,13 @@ TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2
   for (const Cycle_position& p : par.positions) {
     INFO("position " << p.index << ": " << p.error);
     REQUIRE(p.ok);
-    // The pairs carry the torque: sum F_i lever1_i / T = 1 within 4 % (the integral of CalculiX's
-    // nodal pressure reads 1.5-3 % high, README "Force balance").
+    // The pairs carry the torque: sum F_i lever1_i / T = 1 within 8 %. The integral of CalculiX's
+    // nodal pressure reads high: 1.5-3 % at the default 12 elements across the contact (the long
+    // cycle), 5-7 % at this test's 6 in double contact; a missing or doubled pair is far outside.
     double shares = 0, torque_shares = 0;
     for (const Cycle_pair& q : p.pairs) { shares += q.share; torque_shares += q.torque_share; }
     CHECK(shares == Approx(1.0).epsilon(1e-12));
-    CHECK(std::abs(torque_shares - 1.0) < 0.04);
+    CHECK(std::abs(torque_shares - 1.0) < 0.08);
     // Gear 2's rim reaction balances the torque the contacts transmit.
     CHECK(std::abs(p.torque_balance_error) < 0.005);
     CHECK(p.te_loaded_um > 0);
@@ -121,7 +125,7 @@ TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2
   // Double, single, double contact: shares about 0.5 / 1 / 0.5.
   CHECK(par.positions[0].pairs.size() == 2);
   REQUIRE(par.positions[1].pairs.size() == 1);
-  CHECK(par.positions[1].pairs[0].torque_share == Approx(1.0).margin(0.04));
+  CHECK(par.positions[1].pairs[0].torque_share == Approx(1.0).margin(0.08));
   CHECK(par.positions[2].pairs.size() == 2);
   for (std::size_t i : {0, 2})
     for (const Cycle_pair& q : par.positions[i].pairs) {

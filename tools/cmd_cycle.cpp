@@ -127,7 +127,8 @@ int cmd_cycle(const Cycle_args& given) {
               r.iso.c_prime, r.iso.c_gamma_alpha, a.dir.c_str());
   if (r.failed() > 0) {
     std::cerr << "gearquad: error: " << r.failed() << " of " << r.positions.size()
-              << " positions failed (see above and cycle.json); a rerun solves only the positions without complete results\n";
+              << " positions failed (see above and cycle.json); a rerun keeps the complete positions and "
+              << (o.collect_only ? "reads the others again\n" : "solves only the others\n");
     return 1;
   }
   return 0;

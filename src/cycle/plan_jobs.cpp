@@ -49,7 +49,7 @@ Cycle_setup write_cycle_plan(const Job& job, const Cycle_options& o, const std::
       "#!/usr/bin/env bash\n# The cycle's positions as a Slurm array job: sbatch cycle.sbatch (the directory must be on a shared\n"
       "# file system). Then gearquad cycle JOB -o DIR --collect.\n#SBATCH --job-name=gearquad-cycle\n#SBATCH --array=0-" +
       std::to_string(s.rotations.size() - 1) + "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=" + std::to_string(o.ccx.threads) +
-      "\n#SBATCH --output=" + quoted(abs) + "/slurm-%A_%a.out\nset -eu\nline=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+      "\n# (Slurm reads #SBATCH lines without a shell: the log goes to slurm-%A_%a.out where sbatch runs.)\nset -eu\nline=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
       quoted(abs + "/tasks.txt") + ")\nbash -c \"$line\"\n";
   write_files_atomic({{abs + "/tasks.txt", tasks}, {abs + "/run_parallel.sh", parallel}, {abs + "/cycle.sbatch", sbatch}});
   return s;
