@@ -164,3 +164,36 @@ TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2
   CHECK(pvd.find("pos_002/results_gear2.vtu") != std::string::npos);
   CHECK(std::filesystem::file_size(base + "/jobs2/pos_001/results_gear1.vtu") > 1000);
 }
+
+TEST_CASE("cycle: --plan writes self-contained decks and task lists, --collect names what is missing", "[cycle]") {
+  const Job job = paper_job();
+  Cycle_options o;
+  o.positions = 2;
+  o.from_deg = 3.3;
+  o.to_deg = 2.7;
+  o.automatic_contact = false;
+  o.ccx.program = "my ccx";
+  const std::string dir = std::string(GEARQUAD_BINARY_DIR) + "/test_cycle_plan/it's here";
+  std::filesystem::remove_all(std::string(GEARQUAD_BINARY_DIR) + "/test_cycle_plan");
+  const Cycle_setup s = write_cycle_plan(job, o, dir);
+  REQUIRE(s.rotations.size() == 2);
+  const std::string tasks = slurp(dir + "/tasks.txt");
+  CHECK(std::count(tasks.begin(), tasks.end(), '\n') == 2);
+  // Paths and the program quoted for the shell (a space and a quote in them).
+  CHECK(tasks.find("cd '" + std::string(GEARQUAD_BINARY_DIR) + "/test_cycle_plan/it'\\''s here/pos_001' && ") != std::string::npos);
+  CHECK(tasks.find("'my ccx' -i model") != std::string::npos);
+  CHECK(slurp(dir + "/cycle.sbatch").find("#SBATCH --array=0-1") != std::string::npos);
+  CHECK(slurp(dir + "/run_parallel.sh").find("parallel --joblog parallel.log") != std::string::npos);
+  CHECK(slurp(dir + "/pos_000/model.inp").find("*CONTACT PAIR") != std::string::npos);
+  // Collecting before the decks ran: every position fails, naming the task list.
+  Cycle_options c = o;
+  c.collect_only = true;
+  const Cycle_result r = run_cycle(job, c, dir);
+  REQUIRE(r.failed() == 2);
+  CHECK_THAT(r.positions[0].error, Catch::Contains("tasks.txt"));
+  // A deck planned with another job is refused.
+  Job other = job;
+  other.torque *= 2;
+  const Cycle_result w = run_cycle(other, c, dir);
+  CHECK_THAT(w.positions[1].error, Catch::Contains("not this job's model"));
+}
