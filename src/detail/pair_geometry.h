@@ -8,8 +8,13 @@
 #include "gearquad/hertz.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <sstream>
+#include <unordered_map>
 
 namespace gearquad::detail {
 
@@ -31,6 +36,14 @@ inline double wrap(double a) { // to (-pi, pi]
   return a;
 }
 
+// A rotation by a fixed angle, its cosine and sine computed once: the same arithmetic as
+// rotate() (so the same bits), without a sincos per point.
+struct Rotation {
+  double c = 1.0, s = 0.0;
+  explicit Rotation(double angle) : c(std::cos(angle)), s(std::sin(angle)) {}
+  Vec2 operator()(const Vec2& p) const { return {c * p.x - s * p.y, s * p.x + c * p.y}; }
+};
+
 // A tooth's drive (right) profile, or its left profile mirrored (x -> -x) for the coast side;
 // tip (t = 0) towards root (t = 1), radius decreasing.
 struct Flank_view {
@@ -38,13 +51,22 @@ struct Flank_view {
   double sx = 1.0;
   double r_tip = 0, r_root = 0;
   std::vector<double> tab; // radius at t = i / N
+  std::vector<Vec2> pts;   // point at t = i / N
+  double reach = 0;        // every point of the flank lies within this distance of one of pts
   static constexpr int N = 64;
 
   Flank_view(const Curve& curve, bool mirror) : c(&curve), sx(mirror ? -1.0 : 1.0) {
     tab.resize(N + 1);
-    for (int i = 0; i <= N; ++i) tab[i] = norm(curve.point(static_cast<double>(i) / N));
+    pts.resize(N + 1);
+    for (int i = 0; i <= N; ++i) {
+      pts[i] = point(static_cast<double>(i) / N);
+      tab[i] = norm(pts[i]);
+    }
     r_tip = tab.front();
     r_root = tab.back();
+    // t is the normalized arc length: a point is at most length / (2 N) from the nearest
+    // sample; twice that covers a tabulated (not exact) arc length.
+    reach = curve.length() / N;
     for (int i = 1; i <= N; ++i)
       if (!(tab[i] < tab[i - 1]))
         throw Error("pair analysis: a profile's radius does not fall monotonically from the tip to the root");
@@ -95,6 +117,9 @@ struct Touch {
 };
 
 // The drive side of one pair of flank views (the coast side passes mirrored views).
+// touch() is memoized: the sweeps ask for the same pair at the same rotation many times (the
+// loaded and the unloaded sweep follow the same positions, a binding check includes the pair
+// itself). Not for concurrent use of one object.
 struct Mesh_geometry {
   Flank_view F1, F2;
   int z1, z2;
@@ -105,90 +130,63 @@ struct Mesh_geometry {
       : F1(f1, mirror), F2(f2, mirror), z1(z1_), z2(z2_), a(a_), p1(2 * pi / z1_), p2(2 * pi / z2_),
         base2(pi + pi / z2_), O2(0.0, a_) {}
 
+  // The rotations of gear 1's flank k1 at phi and of gear 2's flank k2.
+  Rotation rotation1(int k1, double phi) const { return Rotation(phi - k1 * p1); }
+  Rotation rotation2(int k2) const { return Rotation(base2 - k2 * p2); }
+
   // theta1 - theta2 about O2 for gear 1's flank point t1 (gear 1 at phi): the rotation of
   // gear 2 that brings its flank k2 onto that point.
-  double gap(int k1, int k2, double phi, double t1, double* t2 = nullptr) const {
-    const Vec2 w = rotate(F1.point(t1), phi - k1 * p1);
+  double gap(const Rotation& R1, const Rotation& R2, double t1, double* t2 = nullptr) const {
+    const Vec2 w = R1(F1.point(t1));
     const Vec2 d = w - O2;
     const double rho = norm(d);
     if (rho > F2.r_tip || rho < F2.r_root) return invalid;
     const double tt = F2.t_at_radius(rho);
     if (t2) *t2 = tt;
-    const Vec2 q = rotate(F2.point(tt), base2 - k2 * p2);
+    const Vec2 q = R2(F2.point(tt));
     return wrap(std::atan2(d.y, d.x) - std::atan2(q.y, q.x));
   }
 
   // Derivative of gap() along gear 1's flank (per unit arc length), from the tangents: exact
   // to first order, so its sign is reliable where the gap itself is flat (at its maximum).
-  double dgap(int k1, int k2, double phi, double t1) const {
+  double dgap(const Rotation& R1, const Rotation& R2, double t1) const {
     const Curve_sample s1 = F1.sample(t1);
-    const Vec2 w = rotate(s1.point, phi - k1 * p1), dw = rotate(s1.tangent, phi - k1 * p1);
+    const Vec2 w = R1(s1.point), dw = R1(s1.tangent);
     const Vec2 u = w - O2;
     const double rho = norm(u);
     const double t2 = F2.t_at_radius(std::clamp(rho, F2.r_root, F2.r_tip));
     const Curve_sample s2 = F2.sample(t2);
-    const Vec2 q = rotate(s2.point, base2 - k2 * p2), dq = rotate(s2.tangent, base2 - k2 * p2);
+    const Vec2 q = R2(s2.point), dq = R2(s2.tangent);
     const double dth1 = cross(u, dw) / (rho * rho), drho = dot(u, dw) / rho;
     const double dth2_drho = (cross(q, dq) / (rho * rho)) / (dot(q, dq) / rho);
     return dth1 - dth2_drho * drho;
   }
-  bool valid_at(int k1, double phi, double t1) const {
-    const double rho = norm(rotate(F1.point(t1), phi - k1 * p1) - O2);
+  bool valid_at(const Rotation& R1, double t1) const {
+    const double rho = norm(R1(F1.point(t1)) - O2);
     return rho <= F2.r_tip && rho >= F2.r_root;
+  }
+  // False only when no point of gear 1's flank (rotated by R1) can lie within gear 2's flank
+  // radii: from the flank's samples and their reach, with a margin far above rounding.
+  bool may_overlap(const Rotation& R1) const {
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    for (const Vec2& p : F1.pts) {
+      const double rho = norm(R1(p) - O2);
+      lo = std::min(lo, rho);
+      hi = std::max(hi, rho);
+    }
+    const double margin = F1.reach + 1e-9 * (a + F2.r_tip);
+    return !(lo - margin > F2.r_tip || hi + margin < F2.r_root);
   }
 
   // Where gear 2's flank k2 touches gear 1's flank k1 (gear 1 at phi): the maximum of the gap
   // over the part of gear 1's flank that lies within gear 2's flank radii. Interior when the
   // tangents are parallel strictly inside both flanks (sign change of dgap), else an edge.
   Touch touch(int k1, int k2, double phi) const {
-    Touch r;
-    const int n = 48;
-    int best = -1;
-    double bestv = invalid;
-    for (int i = 0; i <= n; ++i) {
-      const double v = gap(k1, k2, phi, static_cast<double>(i) / n);
-      if (v > bestv) { bestv = v; best = i; }
-    }
-    if (best < 0) return r;
-    // The valid run of samples around the best one, its ends refined by bisection.
-    int ia = best, ib = best;
-    while (ia > 0 && valid_at(k1, phi, (ia - 1.0) / n)) --ia;
-    while (ib < n && valid_at(k1, phi, (ib + 1.0) / n)) ++ib;
-    auto refine_end = [&](double in, double out) {
-      for (int it = 0; it < 56; ++it) {
-        const double mid = 0.5 * (in + out);
-        (valid_at(k1, phi, mid) ? in : out) = mid;
-      }
-      return in;
-    };
-    const double ta = ia > 0 ? refine_end(ia / static_cast<double>(n), (ia - 1.0) / n) : 0.0;
-    const double tb = ib < n ? refine_end(ib / static_cast<double>(n), (ib + 1.0) / n) : 1.0;
-    const double da = dgap(k1, k2, phi, ta), db = dgap(k1, k2, phi, tb);
-    double t1;
-    bool root = false;
-    if (da <= 0.0 && db >= 0.0) {
-      t1 = gap(k1, k2, phi, ta) >= gap(k1, k2, phi, tb) ? ta : tb; // not unimodal here: the better end
-    } else if (da <= 0.0) {
-      t1 = ta;
-    } else if (db >= 0.0) {
-      t1 = tb;
-    } else {
-      double lo = ta, hi = tb;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (dgap(k1, k2, phi, mid) > 0.0 ? lo : hi) = mid;
-      }
-      t1 = 0.5 * (lo + hi);
-      root = true;
-    }
-    r.t1 = t1;
-    r.value = gap(k1, k2, phi, t1, &r.t2);
-    if (r.value <= invalid) return r;
-    r.valid = true;
-    r.interior = root && t1 > 0.0 && t1 < 1.0 && r.t2 > 0.0 && r.t2 < 1.0;
-    const Curve_sample s = F1.sample(t1);
-    r.world = rotate(s.point, phi - k1 * p1);
-    r.normal = rotate(perp_left(s.tangent), phi - k1 * p1);
+    const Touch_key key{k1, k2, phi};
+    const auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    const Touch r = touch_uncached(k1, k2, phi);
+    cache_.emplace(key, r);
     return r;
   }
 
@@ -220,7 +218,103 @@ struct Mesh_geometry {
   bool in_contact(int k1, int c, double phi, double tol, bool binding_only) const {
     const Touch t = touch(k1, c - k1, phi);
     if (!t.valid || !t.interior) return false;
-    return !binding_only || t.value >= binding(c, phi) - tol;
+    if (!binding_only) return true;
+    // t.value >= binding(c, phi) - tol, pair by pair (rounding is monotone, so the same answer;
+    // binding's max skips NaN values, so does this), stopping at the first pair that holds off.
+    if (std::isnan(t.value)) return false;
+    const int j0 = static_cast<int>(std::lround(-phi / p1));
+    for (int j = j0 - 3; j <= j0 + 3; ++j) {
+      const double v = touch(j, c - j, phi).value;
+      if (!std::isnan(v) && !(t.value >= v - tol)) return false;
+    }
+    return true;
+  }
+
+private:
+  struct Touch_key {
+    int k1, k2;
+    double phi;
+    bool operator==(const Touch_key& o) const { return k1 == o.k1 && k2 == o.k2 && std::memcmp(&phi, &o.phi, sizeof phi) == 0; }
+  };
+  struct Touch_hash {
+    std::size_t operator()(const Touch_key& k) const {
+      std::uint64_t b;
+      std::memcpy(&b, &k.phi, sizeof b);
+      return std::hash<std::uint64_t>()(b ^ (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.k1)) << 40) ^
+                                        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.k2)) << 20));
+    }
+  };
+  mutable std::unordered_map<Touch_key, Touch, Touch_hash> cache_;
+
+  // The bisections below stop once the midpoint equals an end: from there on every step would
+  // assign an end to itself (the ends keep their sides), so the result is the same.
+  Touch touch_uncached(int k1, int k2, double phi) const {
+    Touch r;
+    const Rotation R1 = rotation1(k1, phi);
+    if (!may_overlap(R1)) return r; // every sample below would be outside gear 2's flank radii
+    const Rotation R2 = rotation2(k2);
+    constexpr int n = 48;
+    std::array<bool, n + 1> ok{};
+    int runs = 0, first = -1;
+    for (int i = 0; i <= n; ++i) {
+      ok[i] = valid_at(R1, static_cast<double>(i) / n);
+      if (ok[i] && (i == 0 || !ok[i - 1])) ++runs;
+      if (ok[i] && first < 0) first = i;
+    }
+    if (first < 0) return r;
+    // The best sample only selects the valid run to refine: with one run, any of its samples.
+    int best = first;
+    if (runs > 1) {
+      double bestv = invalid;
+      for (int i = 0; i <= n; ++i) {
+        if (!ok[i]) continue; // gap() is `invalid` there, never the best
+        const double v = gap(R1, R2, static_cast<double>(i) / n);
+        if (v > bestv) { bestv = v; best = i; }
+      }
+    }
+    // The valid run of samples around the best one, its ends refined by bisection.
+    int ia = best, ib = best;
+    while (ia > 0 && ok[ia - 1]) --ia;
+    while (ib < n && ok[ib + 1]) ++ib;
+    auto refine_end = [&](double in, double out) {
+      for (int it = 0; it < 56; ++it) {
+        const double mid = 0.5 * (in + out);
+        if (mid == in || mid == out) break;
+        (valid_at(R1, mid) ? in : out) = mid;
+      }
+      return in;
+    };
+    const double ta = ia > 0 ? refine_end(ia / static_cast<double>(n), (ia - 1.0) / n) : 0.0;
+    const double tb = ib < n ? refine_end(ib / static_cast<double>(n), (ib + 1.0) / n) : 1.0;
+    const double da = dgap(R1, R2, ta), db = dgap(R1, R2, tb);
+    double t1;
+    bool root = false;
+    if (da <= 0.0 && db >= 0.0) {
+      t1 = gap(R1, R2, ta) >= gap(R1, R2, tb) ? ta : tb; // not unimodal here: the better end
+    } else if (da <= 0.0) {
+      t1 = ta;
+    } else if (db >= 0.0) {
+      t1 = tb;
+    } else {
+      double lo = ta, hi = tb;
+      const bool ends_known = da > 0.0; // not NaN: then dgap(lo) > 0 and !(dgap(hi) > 0) throughout
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if (ends_known && (mid == lo || mid == hi)) break;
+        (dgap(R1, R2, mid) > 0.0 ? lo : hi) = mid;
+      }
+      t1 = 0.5 * (lo + hi);
+      root = true;
+    }
+    r.t1 = t1;
+    r.value = gap(R1, R2, t1, &r.t2);
+    if (r.value <= invalid) return r;
+    r.valid = true;
+    r.interior = root && t1 > 0.0 && t1 < 1.0 && r.t2 > 0.0 && r.t2 < 1.0;
+    const Curve_sample s = F1.sample(t1);
+    r.world = R1(s.point);
+    r.normal = R1(perp_left(s.tangent));
+    return r;
   }
 };
 
@@ -301,8 +395,9 @@ inline Sweep contact_interval(const Mesh_geometry& g, double phi0, double tol = 
       if (!g.in_contact(0, s.c, out, tol, binding_only)) break;
       in = out;
     }
-    for (int it = 0; it < 48; ++it) {
+    for (int it = 0; it < 48; ++it) { // in is in contact, out not (or equal to in): stop as in touch()
       const double mid = 0.5 * (in + out);
+      if (mid == in || mid == out) break;
       (g.in_contact(0, s.c, mid, tol, binding_only) ? in : out) = mid;
     }
     return 0.5 * (in + out);
