@@ -2,7 +2,9 @@
 #include "gearquad/error.h"
 #include "gearquad/mesh_checks.h"
 
+#include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -25,13 +27,15 @@ std::string real(double v) { // every real with a decimal point (CalculiX reads 
 }
 // Coordinates and coefficients as precisely as fits in 20 characters: CalculiX reads at most 20
 // characters of a number, so "-7.39519908272701e-05" (21) became -7.395 and folded elements.
+// std::to_chars with a precision is printf's "%.*g", digit for digit (both exact), at a fraction
+// of glibc's cost.
 std::string real20(double v) {
   char b[40];
   for (int digits = 15;; --digits) {
-    std::snprintf(b, sizeof b, "%.*g", digits, v);
-    std::string s = b;
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".";
-    if (s.size() <= 20 || digits <= 6) return s;
+    const auto r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, digits);
+    std::size_t n = static_cast<std::size_t>(r.ptr - b);
+    if (std::find_first_of(b, r.ptr, ".eEn", ".eEn" + 4) == r.ptr) b[n++] = '.';
+    if (n <= 20 || digits <= 6) return std::string(b, n);
   }
 }
 

@@ -5,6 +5,7 @@
 #include "gearquad/pair_analysis.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -42,7 +43,7 @@ struct Contact_refinement {
   bool capped = false;                // the level was limited to 10
 };
 
-std::vector<Contact_refinement> contact_refinement(const Job& job, const std::array<Tooth, 2>& teeth,
+std::vector<Contact_refinement> contact_refinement(const Job& job, const std::array<Base_mesh, 2>& base,
                                                    const Pair_analysis& pair, const Model_options& o) {
   std::vector<Contact_refinement> out;
   if (o.contact_elements <= 0 || pair.contacts.empty()) return out;
@@ -50,12 +51,6 @@ std::vector<Contact_refinement> contact_refinement(const Job& job, const std::ar
   const double e_star = contact_modulus(mat, mat);
   const double facewidth = job.gears[0].facewidth, torque = job.torque * 1000.0;
   const int max_level = std::min(10, job.refinement.max_level);
-  std::array<Base_mesh, 2> base;
-  for (int g = 0; g < 2; ++g) {
-    Seeding_options seeding = job.seeding;
-    if (o.nseg > 0) { seeding.nseg = o.nseg; seeding.explicit_divisions = false; }
-    base[g] = make_base_mesh(make_section(teeth[g], job.section_teeth), seeding);
-  }
   const double n_contacts = static_cast<double>(pair.contacts.size());
   for (const Pair_contact& pc : pair.contacts) {
     Contact_refinement cr;
@@ -104,14 +99,52 @@ std::optional<Contact_result> job_contact(const Job& job) {
   return job_contact(job, make_tooth(job, 1), make_tooth(job, 2));
 }
 
-Mesh_run run_mesh(const Job& job, const Tooth& tooth, const std::optional<Contact_result>& contact,
-                  const Run_options& o) {
-  const Section section = make_section(tooth, o.teeth > 0 ? o.teeth : job.section_teeth);
+namespace {
+
+// Errors of a gear's stages name the gear (its parameters), once.
+[[noreturn]] void rethrow_for(const Tooth& tooth, const Error& e) {
+  const std::string what = e.what();
+  if (what.find(tooth.description) != std::string::npos) throw;
+  throw Error(what + " (" + tooth.description + ")");
+}
+
+// A stage of run_mesh, timed for Run_options::progress.
+template <class F> auto stage(const Stage_progress& progress, const char* name, F&& f) {
+  if (!progress) return f();
+  progress(name, -1.0, "");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = f();
+  progress(name, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), "");
+  return r;
+}
+
+void report(const Stage_progress& progress, const char* name, double seconds, const std::string& detail) {
+  if (progress) progress(name, seconds, detail);
+}
+
+} // namespace
+
+Base_mesh run_base_mesh(const Job& job, const Tooth& tooth, const Run_options& o) {
   Seeding_options seeding = job.seeding;
   if (o.nseg > 0) { seeding.nseg = o.nseg; seeding.explicit_divisions = false; }
-  Mesh_run run;
   try {
-    run.base = make_base_mesh(section, seeding);
+    if (o.progress) o.progress("base mesh", -1.0, "");
+    Base_mesh base = make_base_mesh(make_section(tooth, o.teeth > 0 ? o.teeth : job.section_teeth), seeding);
+    const Base_mesh_report& br = base.report;
+    report(o.progress, "base mesh", br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing,
+           std::to_string(br.elements) + " elements");
+    return base;
+  } catch (const Error& e) {
+    rethrow_for(tooth, e);
+  }
+}
+
+Mesh_run run_mesh(const Job& job, const Tooth& tooth, Base_mesh base, const std::optional<Contact_result>& contact,
+                  const Run_options& o) {
+  Mesh_run run;
+  run.base = std::move(base);
+  const Section& section = run.base.section;
+  try {
     run.contact = contact;
     if (o.refine && job.refinement.enabled()) {
       const Area_context ctx = run.contact ? area_context(*run.contact, o.gear) : Area_context{};
@@ -119,16 +152,25 @@ Mesh_run run_mesh(const Job& job, const Tooth& tooth, const std::optional<Contac
       Refinement_options ro;
       ro.areas = run.areas;
       ro.max_level = job.refinement.max_level;
+      if (o.progress) o.progress("refinement", -1.0, "");
       run.refined = refine_locally(run.base, ro);
+      report(o.progress, "refinement", run.refined->report.seconds, std::to_string(run.refined->mesh.number_of_faces()) + " elements");
     }
-    if (o.smooth && job.smoothing_enabled) run.smoothing = smooth_oddy(run.mesh(), section, job.smoothing);
-    run.quality = compute_quality(run.mesh());
+    if (o.smooth && job.smoothing_enabled) {
+      if (o.progress) o.progress("smoothing", -1.0, "");
+      run.smoothing = smooth_oddy(run.mesh(), section, job.smoothing);
+      report(o.progress, "smoothing", run.smoothing->seconds, std::to_string(run.smoothing->sweeps_done) + " sweeps");
+    }
+    run.quality = stage(o.progress, "quality", [&] { return compute_quality(run.mesh()); });
   } catch (const Error& e) {
-    const std::string what = e.what();
-    if (what.find(tooth.description) != std::string::npos) throw;
-    throw Error(what + " (" + tooth.description + ")");
+    rethrow_for(tooth, e);
   }
   return run;
+}
+
+Mesh_run run_mesh(const Job& job, const Tooth& tooth, const std::optional<Contact_result>& contact,
+                  const Run_options& o) {
+  return run_mesh(job, tooth, run_base_mesh(job, tooth, o), contact, o);
 }
 
 Mesh_run run_mesh(const Job& job, const Run_options& o) {
@@ -141,7 +183,7 @@ Mesh_run run_mesh(const Job& job, const Run_options& o) {
   return run_mesh(job, tooth, contact, o);
 }
 
-Fe_model make_pair_model(const Job& job, const Model_options& o) {
+Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_progress& progress) {
   if (job.gears.size() < 2 || !(job.centre_distance > 0.0))
     throw Error("the job '" + job.path + "' describes no pair: give [gear2] and [pair] centre_distance");
   if (!(job.torque > 0.0)) throw Error("job key 'pair.torque' must be positive (N m on gear 1)");
@@ -154,12 +196,26 @@ Fe_model make_pair_model(const Job& job, const Model_options& o) {
   Pair_analysis_options po;
   po.at_pitch_point = job.refinement.at_pitch_point;
   po.rotation1 = job.refinement.rotation_deg * pi / 180.0;
-  const Pair_analysis pair = analyse_pair(teeth[0], teeth[1], job.centre_distance, po);
+  const Pair_analysis pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
   std::optional<Contact_result> contact = Contact_result{pair.rotation1, pair.rotation2, {}};
   for (const Pair_contact& pc : pair.contacts) contact->contacts.push_back(pc.point);
   if (contact->contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
   // The model's own contact refinement goes on top of the job's areas: the job's circle at Q when
   // [model] gives both contact_level and contact_radius, else the automatic one at every contact.
+  // Both base meshes once: the contact refinement measures them, run_mesh goes on from them.
+  std::array<Run_options, 2> ro;
+  std::array<Base_mesh, 2> base;
+  for (int g = 0; g < 2; ++g) {
+    ro[g].gear = g + 1;
+    ro[g].nseg = o.nseg;
+    ro[g].refine = o.refine;
+    ro[g].smooth = o.smooth;
+    if (progress) {
+      const std::string prefix = "gear " + std::to_string(g + 1) + ": ";
+      ro[g].progress = [&progress, prefix](const std::string& s, double secs, const std::string& d) { progress(prefix + s, secs, d); };
+    }
+    base[g] = run_base_mesh(job, teeth[g], ro[g]);
+  }
   Pair_analysis pair_out = pair;
   std::array<Job, 2> mj{job, job};
   if (job.model.contact_level > 0 && job.model.contact_radius > 0) {
@@ -170,7 +226,7 @@ Fe_model make_pair_model(const Job& job, const Model_options& o) {
     a.level = job.model.contact_level;
     for (Job& j : mj) j.refinement.areas.push_back(a);
   } else if (o.refine && o.method == "proposed") {
-    for (const Contact_refinement& cr : contact_refinement(job, teeth, pair, o)) {
+    for (const Contact_refinement& cr : contact_refinement(job, base, pair, o)) {
       for (int g = 0; g < 2; ++g) {
         if (cr.level[g] <= 0) continue;
         Area_spec a;
@@ -190,12 +246,7 @@ Fe_model make_pair_model(const Job& job, const Model_options& o) {
   std::array<Pair_gear, 2> gears;
   std::array<std::vector<Refinement_area>, 2> contact_areas;
   for (int g = 0; g < 2; ++g) {
-    Run_options ro;
-    ro.gear = g + 1;
-    ro.nseg = o.nseg;
-    ro.refine = o.refine;
-    ro.smooth = o.smooth;
-    Mesh_run run = run_mesh(mj[g], teeth[g], contact, ro);
+    Mesh_run run = run_mesh(mj[g], teeth[g], std::move(base[g]), contact, ro[g]);
     for (const Refinement_area& a : run.areas)
       if (a.name.rfind("model_contact", 0) == 0) contact_areas[g].push_back(a);
     gears[g].section = run.base.section;

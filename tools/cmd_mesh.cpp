@@ -126,15 +126,9 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   o.refine = !no_refine;
   o.smooth = !no_smooth;
   t = P.begin("meshing (base mesh, refinement, smoothing, quality)");
+  o.progress = P.stage_callback(); // each stage printed as it ends
   Mesh_run run = run_mesh(job, o);
   const double pipeline = P.done(t, "pipeline", std::to_string(run.mesh().number_of_faces()) + " elements");
-  {
-    const Base_mesh_report& br = run.base.report;
-    P.line("  base mesh", br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing,
-           std::to_string(br.elements) + " elements");
-    if (run.refined) P.line("  refinement", run.refined->report.seconds, std::to_string(run.refined->mesh.number_of_faces()) + " elements");
-    if (run.smoothing) P.line("  smoothing", run.smoothing->seconds, std::to_string(run.smoothing->sweeps_done) + " sweeps");
-  }
   const bool use_argyris = method == "argyris";
   const bool want_comparison = compare == "argyris";
   // The Argyris mesh of the same section with about as many elements as the proposed one,

@@ -116,7 +116,7 @@ int cmd_model(const std::string& job_path, const std::string& dir, const std::st
   timing["job"] = P.done(t, "job read");
   const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
   t = P.begin("building the model (both gears meshed, placed, contact)");
-  const Fe_model fm = make_pair_model(job, mo);
+  const Fe_model fm = make_pair_model(job, mo, P.stage_callback());
   print_warnings(fm);
   timing["model"] = P.done(t, "model built", std::to_string(fm.body[0].mesh.number_of_faces()) + " + " +
                                                  std::to_string(fm.body[1].mesh.number_of_faces()) + " elements");
@@ -151,7 +151,7 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
   const Job job = read_job(job_path);
   const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
   auto t = P.begin("building the model");
-  const Fe_model fm = make_pair_model(job, mo);
+  const Fe_model fm = make_pair_model(job, mo, P.stage_callback());
   print_warnings(fm);
   P.done(t, "model built");
   make_dir(dir);

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace gearquad::cli {
@@ -60,6 +62,23 @@ public:
       if (elapsed() > after_) flush_held();
     } else std::fputs(l.c_str(), stderr);
   }
+  /// The library's stage reports (gearquad::Stage_progress): a stage starting becomes the one
+  /// the ticker names; done, it prints as a sub-line of the current stage, which resumes.
+  std::function<void(const std::string&, double, const std::string&)> stage_callback() {
+    return [this](const std::string& stage, double secs, const std::string& detail) {
+      if (secs < 0) {
+        std::lock_guard<std::mutex> l(m_);
+        outer_ = {stage_, stage_t0_};
+        stage_ = stage;
+        stage_t0_ = last_tick_ = Clock::now();
+        return;
+      }
+      line("  " + stage, secs, detail);
+      std::lock_guard<std::mutex> l(m_);
+      stage_ = outer_.first;
+      stage_t0_ = last_tick_ = outer_.second;
+    };
+  }
   /// A note for the user (e.g. an output skipped), on stderr unless quiet.
   void note(const std::string& text) {
     std::lock_guard<std::mutex> g(m_);
@@ -99,6 +118,7 @@ private:
   double after_;
   Clock::time_point t0_, stage_t0_, last_tick_;
   std::string stage_;
+  std::pair<std::string, Clock::time_point> outer_; // the stage a library stage runs within
   std::vector<std::string> held_;
   bool printing_ = false, stop_ = false;
   std::mutex m_;

@@ -8,9 +8,16 @@
 #include "gearquad/refinement.h"
 #include "gearquad/smoothing.h"
 
+#include <functional>
 #include <optional>
+#include <string>
 
 namespace gearquad {
+
+/// Progress of a run's stages, as they happen (for a command line's progress on long runs):
+/// called with seconds < 0 when a stage starts and with its seconds and a detail (e.g. the
+/// element count) when it is done. Stages: "base mesh", "refinement", "smoothing", "quality".
+using Stage_progress = std::function<void(const std::string& stage, double seconds, const std::string& detail)>;
 
 struct Run_options {
   int gear = 1;
@@ -18,6 +25,7 @@ struct Run_options {
   int nseg = 0;         ///< 0 = the job's seeding
   bool refine = true;   ///< run refinement when the job has areas
   bool smooth = true;   ///< run smoothing when the job has [smoothing]
+  Stage_progress progress; ///< optional
 };
 
 struct Mesh_run {
@@ -46,10 +54,21 @@ Mesh_run run_mesh(const Job& job, const Run_options& options);
 Mesh_run run_mesh(const Job& job, const Tooth& tooth, const std::optional<Contact_result>& contact,
                   const Run_options& options);
 
+/// The base mesh run_mesh would build for this gear (its section with options.teeth, the job's
+/// seeding or options.nseg); errors name the gear's parameters.
+Base_mesh run_base_mesh(const Job& job, const Tooth& tooth, const Run_options& options);
+/// run_mesh from that base mesh, built once by the caller (e.g. to measure it first): the
+/// refinement, smoothing and quality stages; the same result as run_mesh(job, tooth, contact,
+/// options).
+Mesh_run run_mesh(const Job& job, const Tooth& tooth, Base_mesh base, const std::optional<Contact_result>& contact,
+                  const Run_options& options);
+
 /// The job's pair as a finite element model: the contact analysis once, both gears meshed by
 /// run_mesh (with the [model] contact refinement on top of the job's areas, or as Argyris
 /// meshes of about as many elements with options.method = "argyris"), then make_pair_model of
 /// fe_model.h. Throws Error naming the job key when the job has no pair or bad data.
-Fe_model make_pair_model(const Job& job, const Model_options& options);
+/// `progress` as in Run_options, for both gears' stages (the stage names prefixed "gear 1: ",
+/// "gear 2: ") and "pair analysis".
+Fe_model make_pair_model(const Job& job, const Model_options& options, const Stage_progress& progress = {});
 
 } // namespace gearquad
