@@ -1,4 +1,5 @@
 #include "gearquad/mesh_checks.h"
+#include "gearquad/quality.h"
 #include "detail/exact.h"
 
 #include <algorithm>
@@ -21,6 +22,14 @@ bool quad_is_positive(const std::array<Vec2, 4>& q) {
   return true;
 }
 
+namespace {
+
+// check_mesh after its face loop: isolated vertices, the halfedge structure, boundary loops,
+// Euler characteristic, hanging nodes.
+Validity check_topology(const Mesh& m, Validity v);
+
+} // namespace
+
 Validity check_mesh(const Mesh& m) {
   Validity v;
   v.conformal = true;
@@ -32,6 +41,23 @@ Validity check_mesh(const Mesh& m) {
     for (Vertex_index u : CGAL::vertices_around_face(m.halfedge(f), m)) { if (k < 4) q[k] = v2(m.point(u)); ++k; }
     if (k == 4 && !quad_is_positive(q)) ++v.inverted;
   }
+  return check_topology(m, v);
+}
+
+Validity check_mesh(const Mesh& m, const Quality_summary& measured) {
+  Validity v;
+  v.conformal = true;
+  bool quads = true;
+  for (Face_index f : m.faces()) quads = quads && m.degree(f) == 4;
+  if (!quads) return check_mesh(m); // compute_quality measured only quads: count afresh
+  v.inverted = measured.inverted;
+  return check_topology(m, v);
+}
+
+namespace {
+
+Validity check_topology(const Mesh& m, Validity v) {
+  auto problem = [&](const std::string& s) { if (v.problem.empty()) v.problem = s; };
   if (v.inverted) problem(std::to_string(v.inverted) + " inverted elements");
   for (Vertex_index u : m.vertices())
     if (m.is_isolated(u)) { v.conformal = false; problem("an isolated vertex"); }
@@ -90,6 +116,8 @@ Validity check_mesh(const Mesh& m) {
   }
   return v;
 }
+
+} // namespace
 
 double mesh_area(const Mesh& m) {
   double a = 0;

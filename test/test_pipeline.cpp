@@ -62,3 +62,66 @@ TEST_CASE("pipeline: asymmetric and undercut examples refine validly", "[pipelin
     CHECK(v.hanging_nodes == 0);
   }
 }
+
+TEST_CASE("pipeline: progress reports each stage as it starts and ends", "[pipeline]") {
+  const Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  std::vector<std::pair<std::string, double>> events;
+  Run_options o;
+  o.progress = [&](const std::string& stage, double secs, const std::string&) { events.push_back({stage, secs}); };
+  const Mesh_run run = run_mesh(job, o);
+  REQUIRE(run.refined);
+  REQUIRE(run.smoothing);
+  const std::vector<std::string> stages{"base mesh", "refinement", "smoothing", "quality"};
+  REQUIRE(events.size() == 2 * stages.size());
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    CHECK(events[2 * i].first == stages[i]);
+    CHECK(events[2 * i].second < 0.0); // started
+    CHECK(events[2 * i + 1].first == stages[i]);
+    CHECK(events[2 * i + 1].second >= 0.0); // done, with its time
+  }
+}
+
+TEST_CASE("pipeline: run_mesh from a base mesh built first gives the same mesh", "[pipeline]") {
+  const Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  const Tooth tooth = make_tooth(job, 1);
+  const auto contact = job_contact(job);
+  Run_options o;
+  const Mesh_run a = run_mesh(job, tooth, contact, o);
+  Base_mesh base = run_base_mesh(job, tooth, o);
+  CHECK(base.report.elements == a.base.report.elements);
+  const Mesh_run b = run_mesh(job, tooth, std::move(base), contact, o);
+  REQUIRE(a.mesh().number_of_faces() == b.mesh().number_of_faces());
+  REQUIRE(a.mesh().number_of_vertices() == b.mesh().number_of_vertices());
+  bool same = true;
+  for (Vertex_index v : a.mesh().vertices()) same = same && a.mesh().point(v) == b.mesh().point(v);
+  CHECK(same);
+  CHECK(a.quality.oddy_max == b.quality.oddy_max);
+}
+
+TEST_CASE("pipeline: check_mesh from the measured quality equals the full check", "[pipeline]") {
+  const Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  Run_options o;
+  o.refine = o.smooth = false;
+  Mesh_run run = run_mesh(job, o);
+  Mesh& m = run.mesh();
+  for (int inverted : {0, 1}) {
+    if (inverted) { // fold the elements around one interior node: move it far across a neighbour
+      for (Vertex_index v : m.vertices()) {
+        if (m.is_border(v)) continue;
+        const Point_3 p = m.point(v);
+        const Point_3 q = m.point(m.source(m.halfedge(v)));
+        m.point(v) = Point_3(p.x() + 3 * (q.x() - p.x()), p.y() + 3 * (q.y() - p.y()), 0.0);
+        break;
+      }
+    }
+    const Quality_summary qs = compute_quality(m);
+    const Validity full = check_mesh(m), fast = check_mesh(m, qs);
+    CHECK((full.inverted > 0) == (inverted == 1));
+    CHECK(fast.inverted == full.inverted);
+    CHECK(fast.conformal == full.conformal);
+    CHECK(fast.hanging_nodes == full.hanging_nodes);
+    CHECK(fast.boundary_loops == full.boundary_loops);
+    CHECK(fast.euler_characteristic == full.euler_characteristic);
+    CHECK(fast.problem == full.problem);
+  }
+}

@@ -146,7 +146,7 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   const Mesh& mesh = use_argyris ? *argyris : run.mesh();
   const Quality_summary& quality = use_argyris ? *argyris_quality : run.quality;
   t = P.begin("checking the mesh");
-  const Validity v = check_mesh(mesh);
+  const Validity v = check_mesh(mesh, quality); // its inverted quads counted by compute_quality
   timing["validity"] = P.done(t, "validity checked");
   if (v.inverted || !v.conformal) throw Error("the mesh is invalid: " + v.problem);
   Svg_options so;

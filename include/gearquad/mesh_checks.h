@@ -19,6 +19,11 @@ struct Validity {
   std::string problem;            ///< first problem found, empty when valid
 };
 Validity check_mesh(const Mesh& mesh);
+struct Quality_summary;
+/// check_mesh of a mesh compute_quality has just measured (unchanged since): its exact count of
+/// inverted quads is taken from `measured` (the same test), so only the faces' degrees and the
+/// topology are checked; the same Validity as check_mesh(mesh).
+Validity check_mesh(const Mesh& mesh, const Quality_summary& measured);
 
 /// Sum of the faces' (signed) areas.
 double mesh_area(const Mesh& mesh);
