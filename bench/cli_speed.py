@@ -13,7 +13,7 @@ a Markdown table (also written to OUT/cli_speed.md):
     the element size chosen for about the same element count, writing a binary .msh.
 
 Usage: bench/cli_speed.py [--gearquad build/gearquad] [--reps 3] [--gmsh-reps 1] [--no-gmsh]
-                          [--out out/cli_speed] [--only NAME[,NAME...]]
+                          [--out out/cli_speed] [--only NAME[,NAME...]] [--gmsh-size 5=S5,6=S6]
 """
 import argparse
 import json
@@ -115,6 +115,8 @@ def main():
     ap.add_argument("--no-gmsh", action="store_true")
     ap.add_argument("--out", default=os.path.join(ROOT, "out", "cli_speed"))
     ap.add_argument("--no-quiet", action="store_true", help="do not pass --quiet (for gearquad builds before it existed)")
+    ap.add_argument("--gmsh-size", default="",
+                    help="known gmsh element sizes per order of magnitude, e.g. 5=0.07638,6=0.02407 (skips the calibration)")
     ap.add_argument("--only", default="", help="comma-separated case names (e5, e6, refined, paper_mesh, paper_model)")
     a = ap.parse_args()
     gq = os.path.abspath(a.gearquad)
@@ -177,12 +179,20 @@ def main():
             return dict(size=size, walls=walls, wall=statistics.median(walls), rss=statistics.median(rss),
                         elements=q["elements"], triangles=q["triangles"], msh_bytes=os.path.getsize(msh),
                         oddy_max=q["oddy_max"], oddy_avg=q["oddy_avg"])
-        coarse = run_gmsh(0.1, 1)
-        k = coarse["elements"] * coarse["size"] ** 2
+        known = {int(k): float(v) for k, v in (kv.split("=") for kv in filter(None, a.gmsh_size.split(",")))}
+        if not known or any(r["name"] in ("e5", "e6", "refined") and round(math.log10(r["elements"])) not in known
+                            for r in rows if r["elements"] > 50000):
+            coarse = run_gmsh(0.1, 1)
+            k = coarse["elements"] * coarse["size"] ** 2
         for r in rows:
             if r["name"] in ("e5", "e6", "refined") and r["elements"] > 50000:
                 target = r["elements"]
                 key = round(math.log10(target))  # one gmsh mesh per order of magnitude
+                if key not in gm and key in known:
+                    gm[key] = run_gmsh(known[key], a.gmsh_reps)
+                    print("gmsh size %g: %d quads, wall %s s, peak %.0f MB" % (
+                        known[key], gm[key]["elements"], " ".join("%.1f" % w for w in gm[key]["walls"]),
+                        gm[key]["rss"] / 1e6), file=sys.stderr)
                 if key not in gm:
                     # Quads ~ k / size^2, with k drifting with the size: correct until within 5 %.
                     size = float("%.4g" % math.sqrt(k / target))
