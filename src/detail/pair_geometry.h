@@ -52,16 +52,19 @@ struct Flank_view {
   double r_tip = 0, r_root = 0;
   std::vector<double> tab; // radius at t = i / N
   std::vector<Vec2> pts;   // point at t = i / N
+  std::vector<Vec2> scan;  // point at t = i / Mesh_geometry::scan_n (touch()'s first scan)
   double reach = 0;        // every point of the flank lies within this distance of one of pts
   static constexpr int N = 64;
 
-  Flank_view(const Curve& curve, bool mirror) : c(&curve), sx(mirror ? -1.0 : 1.0) {
+  Flank_view(const Curve& curve, bool mirror, int scan_n) : c(&curve), sx(mirror ? -1.0 : 1.0) {
     tab.resize(N + 1);
     pts.resize(N + 1);
     for (int i = 0; i <= N; ++i) {
       pts[i] = point(static_cast<double>(i) / N);
       tab[i] = norm(pts[i]);
     }
+    scan.resize(scan_n + 1);
+    for (int i = 0; i <= scan_n; ++i) scan[i] = point(static_cast<double>(i) / scan_n);
     r_tip = tab.front();
     r_root = tab.back();
     // t is the normalized arc length: a point is at most length / (2 N) from the nearest
@@ -126,8 +129,9 @@ struct Mesh_geometry {
   double a;
   double p1, p2, base2;
   Vec2 O2;
+  static constexpr int scan_n = 48; // touch()'s first scan of gear 1's flank
   Mesh_geometry(const Curve& f1, const Curve& f2, bool mirror, int z1_, int z2_, double a_)
-      : F1(f1, mirror), F2(f2, mirror), z1(z1_), z2(z2_), a(a_), p1(2 * pi / z1_), p2(2 * pi / z2_),
+      : F1(f1, mirror, scan_n), F2(f2, mirror, 0), z1(z1_), z2(z2_), a(a_), p1(2 * pi / z1_), p2(2 * pi / z2_),
         base2(pi + pi / z2_), O2(0.0, a_) {}
 
   // The rotations of gear 1's flank k1 at phi and of gear 2's flank k2.
@@ -161,8 +165,9 @@ struct Mesh_geometry {
     const double dth2_drho = (cross(q, dq) / (rho * rho)) / (dot(q, dq) / rho);
     return dth1 - dth2_drho * drho;
   }
-  bool valid_at(const Rotation& R1, double t1) const {
-    const double rho = norm(R1(F1.point(t1)) - O2);
+  bool valid_at(const Rotation& R1, double t1) const { return valid_point(R1, F1.point(t1)); }
+  bool valid_point(const Rotation& R1, const Vec2& p1) const {
+    const double rho = norm(R1(p1) - O2);
     return rho <= F2.r_tip && rho >= F2.r_root;
   }
   // False only when no point of gear 1's flank (rotated by R1) can lie within gear 2's flank
@@ -253,11 +258,11 @@ private:
     const Rotation R1 = rotation1(k1, phi);
     if (!may_overlap(R1)) return r; // every sample below would be outside gear 2's flank radii
     const Rotation R2 = rotation2(k2);
-    constexpr int n = 48;
+    constexpr int n = scan_n;
     std::array<bool, n + 1> ok{};
     int runs = 0, first = -1;
     for (int i = 0; i <= n; ++i) {
-      ok[i] = valid_at(R1, static_cast<double>(i) / n);
+      ok[i] = valid_point(R1, F1.scan[i]); // = valid_at(R1, i / n): the same point, made once
       if (ok[i] && (i == 0 || !ok[i - 1])) ++runs;
       if (ok[i] && first < 0) first = i;
     }
