@@ -60,6 +60,7 @@ add_library(gearquad
   src/mesh_readers.cpp
   src/fe_model.cpp
   src/fe/calculix.cpp
+  src/fe/ccx_log.cpp
   src/fe/results.cpp
   src/fe/plots.cpp
   src/writers.cpp

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
 namespace gearquad {
@@ -125,6 +126,18 @@ std::array<std::vector<std::size_t>, 2> model_node_ids(const Fe_model& m, Dialec
   return id;
 }
 
+std::vector<Model_contact_pair> model_contact_pairs(const Fe_model& m) {
+  std::vector<Model_contact_pair> out;
+  for (const Contact_point& cp : m.contact.contacts) {
+    bool seen = false;
+    for (const auto& p : out) seen = seen || (p.tooth1 == cp.tooth1 && p.tooth2 == cp.tooth2);
+    if (!seen)
+      out.push_back({cp.tooth1, cp.tooth2, m.body[0].name + "_" + tooth_name(cp.tooth1) + "_CONTACT",
+                     m.body[1].name + "_" + tooth_name(cp.tooth2) + "_CONTACT"});
+  }
+  return out;
+}
+
 std::string write_inp(const Fe_model& m, Dialect d) {
   const bool ccx = d == Dialect::calculix;
   const Model_numbering num = model_numbering(m, d);
@@ -176,6 +189,7 @@ std::string write_inp(const Fe_model& m, Dialect d) {
     }
     std::map<std::string, std::set<std::size_t>> nsets;
     std::vector<std::pair<std::size_t, int>> contact_faces;
+    std::map<int, std::vector<std::pair<std::size_t, int>>> contact_faces_by_tooth;
     for (Edge_index e : mesh.edges()) {
       if (!mesh.is_border(e)) continue;
       const Boundary_tag tag = M.curve[e];
@@ -202,6 +216,7 @@ std::string write_inp(const Fe_model& m, Dialect d) {
           ++k;
         }
         contact_faces.push_back({elem_id[b][f.idx()], (k + 3) % 4 + 1});
+        contact_faces_by_tooth[tag.tooth].push_back(contact_faces.back());
       }
     }
     for (auto& kv : nsets) {
@@ -211,6 +226,11 @@ std::string write_inp(const Fe_model& m, Dialect d) {
     if (contact_faces.empty()) throw Error("gear " + std::to_string(b + 1) + " has no right-profile edges for contact");
     o += "*SURFACE, NAME=" + G + "_CONTACT, TYPE=ELEMENT\n";
     for (auto& cf : contact_faces) o += std::to_string(cf.first) + ", S" + std::to_string(cf.second) + "\n";
+    // Per tooth: each tooth pair is its own contact pair (below).
+    for (auto& kv : contact_faces_by_tooth) {
+      o += "*SURFACE, NAME=" + G + "_" + tooth_name(kv.first) + "_CONTACT, TYPE=ELEMENT\n";
+      for (auto& cf : kv.second) o += std::to_string(cf.first) + ", S" + std::to_string(cf.second) + "\n";
+    }
   }
   o += "*NSET, NSET=REF1\n" + std::to_string(num.ref1) + "\n*NSET, NSET=REF2\n" + std::to_string(num.ref2) + "\n";
   if (ccx) {
@@ -255,7 +275,8 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   if (m.options.friction > 0.0) {
     o += "*FRICTION\n" + real(m.options.friction) + (ccx ? ", " + real(m.options.penalty * 0.1) : std::string()) + "\n";
   }
-  o += "*CONTACT PAIR, INTERACTION=SI1, TYPE=SURFACE TO SURFACE\nG1_CONTACT, G2_CONTACT\n";
+  const std::vector<Model_contact_pair> pairs = model_contact_pairs(m);
+  for (const auto& p : pairs) o += "*CONTACT PAIR, INTERACTION=SI1, TYPE=SURFACE TO SURFACE\n" + p.slave + ", " + p.master + "\n";
   // Supports: centres fixed in x and y; O2 also in rotation.
   o += "*BOUNDARY\n";
   const std::string r1 = std::to_string(num.ref1), q1 = std::to_string(num.rot1);
@@ -280,6 +301,9 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   }
   if (ccx) {
     o += "*NODE PRINT, NSET=REFS\nU, RF\n*NODE FILE\nU, RF\n*EL FILE\nS\n*CONTACT FILE\nCDIS, CSTR\n";
+    // Each tooth pair's total contact force: the contact elements' own forces (pressure at the
+    // slave integration points times their areas), the forces the solver balances.
+    for (const auto& p : pairs) o += "*CONTACT PRINT, SLAVE=" + p.slave + ", MASTER=" + p.master + "\nCF\n";
   } else {
     o += "*OUTPUT, FIELD\n*NODE OUTPUT\nU, RF\n*ELEMENT OUTPUT\nS\n*CONTACT OUTPUT\nCSTRESS, CDISP\n";
   }

@@ -78,3 +78,38 @@ TEST_CASE("calculix: .frd and .dat blocks are read, the last one of each kind", 
   REQUIRE(r.count(9) == 1);
   CHECK(r.at(9).at(0) == 4.0e-3);
 }
+
+TEST_CASE("calculix: contact force totals are read per contact pair, the last time of each", "[calculix]") {
+  // As CalculiX 2.20 prints *CONTACT PRINT, SLAVE=..., MASTER=... / CF in the .dat file.
+  auto block = [](const std::string& slave, const std::string& time, const std::string& forces, const std::string& area) {
+    return std::vector<std::string>{"", " statistics for slave set " + slave + ", master set G2_T0_CONTACT and time  " + time, "",
+                                    "   total surface force (fx,fy,fz) and moment about the origin (mx,my,mz)", "",
+                                    "   " + forces, "", "   center of gravity and mean normal", "",
+                                    "    4.274110E-03  3.000345E+01  0.0E+00  9.394465E-01  3.426944E-01  0.0E+00", "",
+                                    "   moment about the center of gravity(mx,my,mz)", "", "    0.0E+00  0.0E+00 -6.611803E+00", "",
+                                    "   area,  normal force (+ = tension) and shear force (size)", "", "    " + area};
+  };
+  std::vector<std::string> dat = block("G1_T0_CONTACT", "0.5000000E+00", "-1.0E+03 -2.0E+02 0.0E+00 0.0E+00 0.0E+00 3.0E+04",
+                                       "1.0E+00 -1.0E+03 1.0E-01");
+  for (const auto& l : block("G1_T0_CONTACT", "0.1000000E+01", "-3.999732E+03 -1.458795E+03 -8.9E-15 7.3E-06 -2.0E-05 1.199929E+05",
+                             "4.318702E+00 -4.257455E+03 2.262152E-01"))
+    dat.push_back(l);
+  for (const auto& l : block("G1_TM1_CONTACT", "0.1000000E+01", "-1.0E+00 -2.0E+00 0.0E+00 0.0E+00 0.0E+00 5.0E+01", "2.0E-01 -2.2E+00 0.0E+00"))
+    dat.push_back(l);
+  const auto f = dat_contact_forces(dat);
+  REQUIRE(f.size() == 2);
+  CHECK(f[0].slave == "G1_T0_CONTACT");
+  CHECK(f[0].master == "G2_T0_CONTACT");
+  CHECK(f[0].time == 1.0);
+  CHECK(f[0].force[0] == -3.999732e3);
+  CHECK(f[0].force[1] == -1.458795e3);
+  CHECK(f[0].moment[2] == 1.199929e5);
+  CHECK(f[0].centroid[1] == 3.000345e1);
+  CHECK(f[0].area == 4.318702);
+  CHECK(f[0].normal_force == -4.257455e3);
+  CHECK(f[1].slave == "G1_TM1_CONTACT");
+  CHECK(f[1].moment[2] == 50.0);
+  // A block cut short is an error, not a silent zero.
+  dat.resize(dat.size() - 4);
+  CHECK_THROWS_WITH(dat_contact_forces(dat), Catch::Contains("cut short"));
+}

@@ -191,8 +191,8 @@ TEST_CASE("fe model: CalculiX solves the paper's pair: Hertz, torque balance, co
   CHECK(r.rotation1 < 0); // gear 1 turns clockwise under its load
   CHECK(r.von_mises_contact > 0.4 * r.hertz.p_max);
   CHECK(r.von_mises_contact_depth > 0.0);
-  // Results per contact: one pair at the pitch point, carrying the whole load; the integrated
-  // pressure transmits the torque (2.3 % high at this spacing: 9 flank nodes across the contact).
+  // Results per contact: one pair at the pitch point, carrying the whole load; CalculiX's contact
+  // force transmits the torque (measured +0.02 %; the trapezoid of the nodal pressure read +2.3 %).
   REQUIRE(r.contacts.size() == m.contact.contacts.size());
   const Contact_fe_result& c = r.contacts.at(r.primary);
   CHECK(c.tooth1 == 0);
@@ -201,7 +201,10 @@ TEST_CASE("fe model: CalculiX solves the paper's pair: Hertz, torque balance, co
   REQUIRE(c.hertz_applies);
   CHECK(std::abs(c.normal_force / r.hertz.normal_load - 1.0) < 0.03);
   CHECK(std::abs(c.hertz.p_max / r.hertz.p_max - 1.0) < 0.015); // Hertz at the FE force: sqrt of the force ratio
-  CHECK(std::abs(r.force_balance.relative_error) < 0.03);
+  CHECK(std::abs(r.force_balance.relative_error) < 0.005);
+  CHECK(r.force_balance.ok);
+  CHECK(std::abs(r.force_balance.moment_relative_error) < 0.005); // CalculiX's own moment about O1
+  CHECK(c.pressure_integral > c.normal_force);
   CHECK_THAT(r.force_balance.applied, WithinAbs(m.torque, 1e-9));
   CHECK_THAT(r.force_balance.from_contacts, WithinAbs(c.normal_force * c.lever1, 1e-6));
   CHECK(r.force_balance.ok == (std::abs(r.force_balance.relative_error) <= 0.02));
@@ -242,4 +245,34 @@ TEST_CASE("fe model: CalculiX solves the paper's pair: Hertz, torque balance, co
     INFO(cmd);
     CHECK(std::system(cmd) == 0);
   }
+}
+
+TEST_CASE("fe model: flanks apart at the start fail in ccx with the hint 'no contact closed' and the log's path",
+          "[fe_model][ccx]") {
+  if (!ccx_installed()) { WARN("ccx not installed: skipped"); return; }
+  // The paper's pair on coarse meshes, gear 2 turned 0.5 mrad away from gear 1 (about 14 um
+  // apart at the contact): ccx forms no contact element, cuts back and stops.
+  Model_options o;
+  o.refine = false;
+  o.smooth = false;
+  o.overlap = 0.0;
+  Fe_model m = make_pair_model(read_job(GEARQUAD_DATA_DIR "/paper_pair.toml"), o);
+  const Vec2 c2 = m.body[1].pose.centre;
+  for (Vertex_index v : m.body[1].mesh.vertices()) {
+    const Vec2 p = rotate(Vec2{m.body[1].mesh.point(v).x(), m.body[1].mesh.point(v).y()} - c2, 5e-4) + c2;
+    m.body[1].mesh.point(v) = Point_3(p.x, p.y, 0.0);
+  }
+  const std::string dir = gq_test::temp_dir("solve_apart");
+  std::vector<std::string> lines;
+  Ccx_options cx;
+  cx.on_line = [&lines](const std::string& l) { lines.push_back(l); };
+  CHECK_THROWS_WITH(solve_with_calculix(m, dir, cx), Catch::Contains("no contact closed at the start") &&
+                                                          Catch::Contains(dir + "/ccx.log") && Catch::Contains("overlap"));
+  // ccx's lines came through the callback while it ran, and the progress reader sees its cutbacks.
+  Ccx_progress progress;
+  int cutbacks = 0;
+  for (const auto& l : lines)
+    if (const auto msg = progress.feed(l)) cutbacks += msg->find("decreased") != std::string::npos;
+  CHECK(lines.size() > 20);
+  CHECK(cutbacks > 0);
 }

@@ -102,14 +102,18 @@ TEST_CASE("hertz: two discs under a normal force match the line-contact solution
   CHECK(std::abs(r.p_max / r.hertz.p_max - 1.0) < 0.03);
   CHECK(std::abs(r.width_fit / (2 * r.hertz.half_width) - 1.0) < 0.1);
   CHECK(std::abs(r.s_at_p_max) < 0.05);
-  // The integrated pressure against the applied force, and Hertz at that force. The trapezoid
-  // of CalculiX's nodal CPRESS reads 5.8 % high here (0.02 mm, 11 nodes across the contact):
-  // its nodal values are extrapolated from the faces' integration points, wider at the edges.
+  // The contact force (CalculiX's contact totals) against the applied force, and Hertz at that
+  // force. The trapezoid of CalculiX's nodal CPRESS reads high here (5.8 % at 0.02 mm, 11 nodes
+  // across the contact): the nodal values at the contact edges are extrapolated from the faces'
+  // integration points, so it is kept for comparison only.
   REQUIRE(r.contacts.size() == 1);
-  CHECK(r.force_balance.relative_error > 0.0);
-  CHECK(std::abs(r.force_balance.relative_error) < 0.08);
-  CHECK_FALSE(r.force_balance.ok);
+  CHECK(std::abs(r.force_balance.relative_error) < 0.005);
+  CHECK(r.force_balance.ok);
   CHECK_THAT(r.force_balance.from_contacts, Catch::Matchers::WithinAbs(r.contacts[0].normal_force, 1e-9));
+  CHECK(r.contacts[0].pressure_integral > 1.02 * r.contacts[0].normal_force);
+  // The force on disc 1's surface pushes it down, against the applied force.
+  CHECK(r.contacts[0].force.y < 0);
+  CHECK(std::abs(r.contacts[0].force.x) < 1e-3 * r.contacts[0].normal_force);
   CHECK(r.contacts[0].hertz_applies);
   CHECK(std::abs(r.contacts[0].p_max / r.contacts[0].hertz.p_max - 1.0) < 0.03);
 }

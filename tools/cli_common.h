@@ -39,8 +39,14 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
 int cmd_quality(const std::string& path, bool json, const std::string& elements_csv);
 int cmd_model(const std::string& job_path, const std::string& dir, const std::string& dialect, const std::string& method,
               double penalty, double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet);
+/// gearquad solve's own options: the CalculiX program and threads, and --verify.
+struct Solve_options {
+  std::string ccx = "ccx";
+  int threads = 1;
+  bool verify = false;
+};
 int cmd_solve(const std::string& job_path, const std::string& dir, const std::string& method, double penalty,
-              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet);
+              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet, const Solve_options& so);
 
 int run_sweep(const std::string& job_path, const std::vector<std::string>& vary, const std::string& out_csv,
               int jobs, int gear);

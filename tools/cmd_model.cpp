@@ -9,6 +9,7 @@
 #include "gearquad/error.h"
 #include "gearquad/version.h"
 #include "gearquad/fe_model.h"
+#include "gearquad/calculix.h"
 #include "gearquad/fe_results.h"
 #include "gearquad/hertz.h"
 #include "gearquad/mesh_readers.h"
@@ -21,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <chrono>
@@ -87,7 +89,9 @@ Json contacts_json(const Fe_results& res) {
               {"curvature_radius1_mm", num(signed_curvature_radius(c.curvature1))},
               {"curvature_radius2_mm", num(signed_curvature_radius(c.curvature2))},
               {"lever1_mm", c.lever1}, {"lever2_mm", c.lever2},
-              {"normal_force_N", c.normal_force}, {"share", c.share},
+              {"normal_force_N", c.normal_force}, {"share", c.share}, {"force_N", {c.force.x, c.force.y}},
+              {"moment_O1_Nmm", c.moment_O1}, {"pressure_integral_N", c.pressure_integral},
+              {"contact_width_area_mm", c.width_area},
               {"p_max_MPa", c.p_max}, {"s_at_p_max_mm", c.s_at_p_max},
               {"contact_width_fit_mm", c.width_fit}, {"contact_width_nodes_mm", c.width_nodes},
               {"avg_element_size_mm", c.avg_element_size},
@@ -145,25 +149,43 @@ int cmd_model(const std::string& job_path, const std::string& dir, const std::st
   return 0;
 }
 
-int cmd_solve(const std::string& job_path, const std::string& dir, const std::string& method, double penalty,
-              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet) {
-  Progress P("solve", quiet);
-  const Job job = read_job(job_path);
-  const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
-  auto t = P.begin("building the model");
-  const Fe_model fm = make_pair_model(job, mo);
-  print_warnings(fm);
-  P.done(t, "model built");
-  make_dir(dir);
-  t = P.begin("CalculiX (ccx) running");
-  const Fe_results res = solve_with_calculix(fm, dir);
-  const double secs = P.done(t, "CalculiX solved and its results read");
-  const Hertz_result& h = res.hertz;
+namespace {
+
+// One solve of a job: the model, ccx (its progress on stderr unless quiet), the results.json tree.
+struct Solved {
+  Fe_model fm;
+  Fe_results res;
   nlohmann::ordered_json r;
+};
+
+Solved solve_job(const Job& job, const std::string& job_path, const Model_options& mo, const std::string& dir,
+                 const Solve_options& so, bool quiet, Progress& P) {
+  auto t = P.begin("building the model");
+  Solved s{make_pair_model(job, mo), {}, {}};
+  const Fe_model& fm = s.fm;
+  print_warnings(fm);
+  P.done(t, "model built", std::to_string(fm.body[0].mesh.number_of_faces()) + " + " +
+                               std::to_string(fm.body[1].mesh.number_of_faces()) + " elements");
+  make_dir(dir);
+  Ccx_options cx;
+  cx.program = so.ccx;
+  cx.threads = so.threads;
+  Ccx_progress progress;
+  if (!quiet)
+    cx.on_line = [&progress](const std::string& line) {
+      if (const auto m = progress.feed(line)) std::fprintf(stderr, "gearquad: solve: ccx %s\n", m->c_str());
+    };
+  const auto t0 = std::chrono::steady_clock::now();
+  s.res = solve_with_calculix(fm, dir, cx);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  P.line("CalculiX solved and its results read", secs);
+  const Fe_results& res = s.res;
+  const Hertz_result& h = res.hertz;
+  nlohmann::ordered_json& r = s.r;
   r["gearquad_version"] = version();
   r["job"] = job_path;
   r["model"] = model_json(fm);
-  r["solver"] = {{"program", "CalculiX ccx"}, {"seconds", secs}};
+  r["solver"] = {{"program", so.ccx}, {"threads", so.threads}, {"seconds", secs}};
   r["hertz"] = {{"p_max_MPa", h.p_max}, {"contact_width_mm", 2 * h.half_width}, {"radius1_mm", h.radius1},
                 {"radius2_mm", h.radius2}, {"effective_radius_mm", h.effective_radius}, {"normal_load_N", h.normal_load},
                 {"e_star_MPa", h.e_star}};
@@ -187,14 +209,18 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
                         {"ok", fb.ok},
                         {"normal_load_total_N", fb.normal_load_total},
                         {"normal_load_expected_N", fb.normal_load_expected},
+                        {"moment_O1_Nmm", fb.moment_O1},
+                        {"moment_relative_error", fb.moment_relative_error},
+                        {"forces_from", "CalculiX's contact totals per tooth pair (*CONTACT PRINT CF)"},
                         {"check", fm.force_load ? "sum of the contacts' normal forces = |F|"
                                                 : "sum over contacts of F_i lever1_i = T (N mm)"}};
-  if (!fb.ok)
-    std::cerr << "gearquad: warning: the integrated contact pressure transmits " << fb.from_contacts << " N mm against the applied "
-              << fb.applied << " N mm (" << 100 * fb.relative_error << " %, tolerance " << 100 * fb.tolerance
-              << " %): the contact may not be resolved (the integral of CalculiX's nodal pressure reads 1.5-2.5 % high on resolved "
-                 "contacts, far more on coarse ones): check contacts[].elements_across_width, refine with [model] contact_level "
-                 "and solve again\n";
+  if (!fb.ok) {
+    const char* unit = fm.force_load ? " N" : " N mm";
+    std::cerr << "gearquad: warning: the contact forces transmit " << fb.from_contacts << unit << " against the applied "
+              << fb.applied << unit << " (" << 100 * fb.relative_error << " %, tolerance " << 100 * fb.tolerance
+              << " %): a contact is missing or the contact analysis's levers do not hold under load; see results.json "
+                 "force_balance and contacts[]\n";
+  }
   r["root_stress_iso6336"] = root_stress_json(fm, h);
   {
     Json fl = Json::array();
@@ -209,6 +235,12 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
   r["rotation_O1_rad"] = res.rotation1;
   r["torque_balance"] = {{"torque_O2_Nmm", res.torque2}, {"expected_Nmm", fm.torque * z2 / z1},
                          {"relative_error", std::abs(std::abs(res.torque2) / (fm.torque * z2 / z1) - 1.0)}};
+  return s;
+}
+
+void write_solve_outputs(const std::string& dir, const Solved& s, Vtu_encoding enc) {
+  const Fe_model& fm = s.fm;
+  const Fe_results& res = s.res;
   std::string csv = "node,s_mm,x,y,pressure_MPa\n";
   char b[200];
   for (const auto& p : res.pressure) {
@@ -223,9 +255,89 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
   write_vtu(out.open(out_path(dir, "mesh_gear2.vtu")), fm.body[1].mesh, enc);
   out.open(out_path(dir, "results_gear1.vtu")).write(results_vtu(fm, res, 0));
   out.open(out_path(dir, "results_gear2.vtu")).write(results_vtu(fm, res, 1));
-  out.open(out_path(dir, "results.json")).write(r.dump(2) + "\n");
+  out.open(out_path(dir, "results.json")).write(s.r.dump(2) + "\n");
   out.commit();
+}
+
+// The figures --verify compares, by name: per contact p_max, width and force; von Mises under
+// the primary contact; per loaded tooth the fillets' stresses (maximum principal on the loaded
+// fillet, von Mises on both); the torque at O2.
+std::vector<std::pair<std::string, double>> verify_figures(const Fe_results& r) {
+  std::vector<std::pair<std::string, double>> f;
+  for (const Contact_fe_result& c : r.contacts) {
+    const std::string k = "contact " + std::to_string(c.tooth1) + "/" + std::to_string(c.tooth2) + " ";
+    f.push_back({k + "p_max_MPa", c.p_max});
+    f.push_back({k + "width_fit_mm", c.width_fit});
+    f.push_back({k + "normal_force_N", c.normal_force});
+  }
+  f.push_back({"von_mises_contact_MPa", r.von_mises_contact});
+  for (const Fillet_stress& s : r.fillets) {
+    const bool loaded = s.curve == Boundary_curve::right_fillet;
+    const std::string k = "fillet G" + std::to_string(s.gear) + " tooth " + std::to_string(s.tooth) + (loaded ? " right " : " left ");
+    if (loaded) f.push_back({k + "max_principal_MPa", s.max_principal});
+    f.push_back({k + "von_mises_MPa", s.von_mises});
+  }
+  f.push_back({"torque_O2_Nmm", std::abs(r.torque2)});
+  return f;
+}
+
+// The job one level finer: every contact refinement and every fillet area of the job one level up.
+std::pair<Job, Model_options> finer_job(const Job& job, const Model_options& mo) {
+  std::pair<Job, Model_options> out{job, mo};
+  Job& j = out.first;
+  // The automatic level is ceil(log2(h_base / (2 b / n))): twice n is one level more at every contact.
+  if (j.model.contact_level > 0) ++j.model.contact_level;
+  else out.second.contact_elements *= 2;
+  for (Area_spec& a : j.refinement.areas)
+    if (a.base == Area_spec::Base::tension_fillet || a.base == Area_spec::Base::compression_fillet) ++a.level;
+  for (const Area_spec& a : j.refinement.areas) j.refinement.max_level = std::max(j.refinement.max_level, a.level);
+  j.refinement.max_level = std::max(j.refinement.max_level, j.model.contact_level);
+  return out;
+}
+
+Json verify_json(const Fe_results& a, const Fe_results& b, bool quiet) {
+  const auto fa = verify_figures(a), fb = verify_figures(b);
+  Json changes = Json::array();
+  Json flagged = Json::array();
+  double worst = 0;
+  for (const auto& [name, x] : fa) {
+    const auto it = std::find_if(fb.begin(), fb.end(), [&](const auto& p) { return p.first == name; });
+    if (it == fb.end()) continue;
+    const double change = x != 0 ? it->second / x - 1.0 : 0.0;
+    const bool above = std::abs(change) > 0.01;
+    changes.push_back({{"figure", name}, {"default", x}, {"finer", it->second}, {"change", change}, {"above_1_percent", above}});
+    if (above) flagged.push_back(name);
+    worst = std::max(worst, std::abs(change));
+    if (!quiet)
+      std::fprintf(stderr, "gearquad: solve: verify: %-44s %12.6g -> %12.6g  %+7.2f %%%s\n", name.c_str(), x, it->second,
+                   100 * change, above ? "  ABOVE 1 %" : "");
+  }
+  return {{"refinement", "one more level at every contact and fillet area"}, {"finer_results", "verify/results.json"},
+          {"largest_change", worst}, {"converged_within_1_percent", flagged.empty()}, {"flagged", flagged}, {"changes", changes}};
+}
+
+} // namespace
+
+int cmd_solve(const std::string& job_path, const std::string& dir, const std::string& method, double penalty,
+              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet, const Solve_options& so) {
+  Progress P("solve", quiet);
+  const Job job = read_job(job_path);
+  const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
+  Solved s = solve_job(job, job_path, mo, dir, so, quiet, P);
+  if (so.verify) {
+    if (!quiet) std::fprintf(stderr, "gearquad: solve: verify: solving again one level finer in %s/verify\n", dir.c_str());
+    const auto [job2, mo2] = finer_job(job, mo);
+    const Solved f = solve_job(job2, job_path, mo2, dir + "/verify", so, quiet, P);
+    write_solve_outputs(dir + "/verify", f, enc);
+    s.r["verify"] = verify_json(s.res, f.res, quiet);
+    if (!s.r["verify"]["converged_within_1_percent"].get<bool>())
+      std::cerr << "gearquad: warning: one level finer changes " << s.r["verify"]["flagged"].size()
+                << " figure(s) by more than 1 %: see results.json verify\n";
+  }
+  write_solve_outputs(dir, s, enc);
   P.finish("");
+  const Fe_results& res = s.res;
+  const Hertz_result& h = res.hertz;
   std::cout << "gearquad solve: p_max " << res.p_max << " MPa (Hertz " << h.p_max << "), width " << res.width_fit
             << " mm (Hertz " << 2 * h.half_width << "), von Mises " << res.von_mises_contact << " MPa at the contact, "
             << res.von_mises_fillet[0] << " MPa at the loaded fillet; wrote " << dir << "/results.json\n";

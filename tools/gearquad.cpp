@@ -94,6 +94,13 @@ int main(int argc, char** argv) {
     c->add_flag("-q,--quiet", quiet, "No progress on stderr");
   }
   model->add_option("--dialect", dialect, "abaqus or calculix");
+  Solve_options so;
+  solve->add_option("--ccx", so.ccx, "The CalculiX program: a name on PATH or a path (default: ccx)");
+  solve->add_option("--threads", so.threads, "Threads for ccx (OMP_NUM_THREADS, CCX_NPROC_EQUATION_SOLVER; default 1)")
+      ->check(CLI::Range(1, 1024));
+  solve->add_flag("--verify", so.verify, "Solve again with one more level at every contact and at the fillet areas "
+                                         "(in OUTPUT/verify) and report the change of each figure (results.json "
+                                         "'verify'); changes above 1 % are flagged");
 
   auto* qual = app.add_subcommand("quality", "Quality of any quad mesh: .msh (Gmsh 4.1/2.2 ASCII), .inp, .vtu");
   std::string mesh_file, elements_csv;
@@ -132,7 +139,7 @@ int main(int argc, char** argv) {
     const Vtu_encoding enc = output_options("vtu", false, ascii, compress, "").vtu_encoding();
     if (*qual) return cmd_quality(mesh_file, as_json, elements_csv);
     if (*model) return cmd_model(job, dir, dialect, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet);
-    if (*solve) return cmd_solve(job, dir, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet);
+    if (*solve) return cmd_solve(job, dir, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet, so);
     if (*sweep) return run_sweep(job, vary, csv, jobs, o.gear);
   } catch (const std::exception& e) {
     std::cerr << "gearquad: error: " << e.what() << '\n';

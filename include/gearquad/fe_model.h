@@ -105,6 +105,17 @@ Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result&
 /// then the reference nodes.
 std::string write_inp(const Fe_model& model, Dialect dialect);
 
+/// One *CONTACT PAIR of the deck: a tooth pair of the contact analysis, gear 1's right profile of
+/// tooth1 (slave surface, e.g. "G1_T0_CONTACT") against gear 2's of tooth2 (master). One pair per
+/// tooth pair, so that CalculiX reports each one's total contact force (*CONTACT PRINT CF).
+struct Model_contact_pair {
+  int tooth1 = 0, tooth2 = 0;
+  std::string slave, master;
+};
+/// The deck's contact pairs, in the order of the first contact of each tooth pair in
+/// model.contact.contacts.
+std::vector<Model_contact_pair> model_contact_pairs(const Fe_model& model);
+
 /// Node numbers of the reference nodes and per-body offsets, as write_inp numbers them.
 struct Model_numbering {
   std::array<std::size_t, 2> node_offset{}, element_offset{};

@@ -42,9 +42,18 @@ struct Contact_fe_result {
   std::vector<Pressure_point> pressure; ///< nodes of gear 1's right profile of tooth1, by s
   double p_max = 0, s_at_p_max = 0;
   double width_nodes = 0, width_fit = 0, p0_fit = 0, centre_fit = 0;
-  /// FE normal force, N: trapezoid of the nodal pressure over the chord lengths between the flank
-  /// nodes, times the facewidth.
+  /// FE normal force, N: CalculiX's total contact force on this tooth pair's slave surface
+  /// (*CONTACT PRINT CF: the pressure at the slave integration points times their areas, the
+  /// forces the solver balances), its in-plane magnitude.
   double normal_force = 0;
+  Vec2 force;                           ///< that force on gear 1's flank, N (world)
+  double moment_O1 = 0;                 ///< its moment about O1, N mm (counter-clockwise > 0)
+  double width_area = 0;                ///< contact width from CalculiX's area in contact / facewidth, mm
+  /// Trapezoid of the nodal CPRESS over the chords, times the facewidth, N: reads 1.5-2.5 % above
+  /// normal_force on resolved contacts because the nodal values are extrapolated from the
+  /// integration points and the nodes just outside the contact edge carry pressure; kept for
+  /// comparison.
+  double pressure_integral = 0;
   double share = 0;                     ///< of the sum over all contacts
   double avg_element_size = 0;          ///< sqrt(area) of gear 1's elements touching the loaded nodes
   /// Hertz at the FE force (normal_force / facewidth) with the signed curvatures; valid only
@@ -62,6 +71,8 @@ struct Force_balance {
   double relative_error = 0;            ///< from_contacts / applied - 1
   double normal_load_total = 0;         ///< sum_i F_i, N
   double normal_load_expected = 0;      ///< T / (sum_i share_i lever1_i): the total normal load that transmits T at the FE shares
+  double moment_O1 = 0;                 ///< sum of the contact forces' moments about O1 from CalculiX (N mm, torque load)
+  double moment_relative_error = 0;     ///< |moment_O1| / T - 1 (torque load)
   double tolerance = 0.02;
   bool ok = false;
 };

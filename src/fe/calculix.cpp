@@ -3,6 +3,8 @@
 #include "gearquad/error.h"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <termios.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -54,16 +56,70 @@ void require_ccx(const Ccx_options& o) {
   throw Error("the CalculiX program '" + o.program + "' was not found or is not executable");
 }
 
+namespace {
+
+// ccx's stdout and stderr: a pseudo-terminal when one can be had (C stdio and gfortran then
+// flush every line, so progress comes while ccx runs), else a pipe (lines come in blocks).
+struct Output_channel {
+  int read_fd = -1, write_fd = -1;
+};
+Output_channel open_channel() {
+  Output_channel c;
+  const int m = ::posix_openpt(O_RDWR | O_NOCTTY);
+  if (m >= 0 && ::grantpt(m) == 0 && ::unlockpt(m) == 0) {
+    if (const char* name = ::ptsname(m)) {
+      const int s = ::open(name, O_RDWR | O_NOCTTY);
+      if (s >= 0) {
+        termios t {};
+        if (::tcgetattr(s, &t) == 0) { ::cfmakeraw(&t); ::tcsetattr(s, TCSANOW, &t); } // no \r\n, no echo
+        c.read_fd = m;
+        c.write_fd = s;
+        return c;
+      }
+    }
+  }
+  if (m >= 0) ::close(m);
+  int fds[2];
+  if (::pipe(fds) != 0) throw Error(std::string("cannot make a pipe for ccx's output: ") + std::strerror(errno));
+  c.read_fd = fds[0];
+  c.write_fd = fds[1];
+  return c;
+}
+
+// Copies the child's output to the log and hands each complete line to on_line, until the
+// child has closed its end (EOF on a pipe, EIO on a pseudo-terminal).
+void pump_output(int fd, std::ofstream& log, const std::function<void(const std::string&)>& on_line) {
+  std::string pending;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    log.write(buf, n);
+    if (!on_line) continue;
+    pending.append(buf, static_cast<std::size_t>(n));
+    for (std::size_t p; (p = pending.find('\n')) != std::string::npos; pending.erase(0, p + 1)) on_line(pending.substr(0, p));
+  }
+  if (on_line && !pending.empty()) on_line(pending);
+}
+
+} // namespace
+
 std::string run_ccx(const std::string& dir, const std::string& job, const Ccx_options& o) {
   require_ccx(o);
   const std::string exe = resolve(o.program);
   if (o.threads < 1 || o.threads > 1024) throw Error("ccx threads = " + std::to_string(o.threads) + ": use 1..1024");
   const std::string log_path = dir + "/ccx.log";
+  std::ofstream log_out(log_path, std::ios::binary | std::ios::trunc);
+  if (!log_out) throw Error("cannot write " + log_path);
+  const Output_channel ch = open_channel();
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addchdir_np(&fa, dir.c_str());
-  posix_spawn_file_actions_addopen(&fa, 1, "ccx.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_adddup2(&fa, ch.write_fd, 1);
+  posix_spawn_file_actions_adddup2(&fa, ch.write_fd, 2);
+  posix_spawn_file_actions_addclose(&fa, ch.write_fd);
+  posix_spawn_file_actions_addclose(&fa, ch.read_fd);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   // The environment with the thread counts set (CalculiX reads both).
   std::vector<std::string> env;
@@ -80,15 +136,28 @@ std::string run_ccx(const std::string& dir, const std::string& job, const Ccx_op
   pid_t pid = 0;
   const int err = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv, envp.data());
   posix_spawn_file_actions_destroy(&fa);
-  if (err != 0) throw Error("cannot start " + exe + " in '" + dir + "': " + std::strerror(err));
+  ::close(ch.write_fd);
+  if (err != 0) {
+    ::close(ch.read_fd);
+    throw Error("cannot start " + exe + " in '" + dir + "': " + std::strerror(err));
+  }
+  pump_output(ch.read_fd, log_out, o.on_line);
+  ::close(ch.read_fd);
+  log_out.close();
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) throw Error("lost the CalculiX process: " + std::string(std::strerror(errno)));
   const std::string log = slurp(log_path);
-  const std::string tail = log.size() > 600 ? log.substr(log.size() - 600) : log;
   const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  if (!ok || log.find("*ERROR") != std::string::npos || log.find("Job finished") == std::string::npos)
-    throw Error("CalculiX failed on " + dir + "/" + job + ".inp (see ccx.log): ..." + tail);
+  if (!ok || log.find("*ERROR") != std::string::npos || log.find("Job finished") == std::string::npos) {
+    std::string how = WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status)) +
+                                                (WTERMSIG(status) == SIGKILL ? " (out of memory?)" : "")
+                      : !ok ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                            : "did not finish the job";
+    const std::string tail = log.size() > 600 ? log.substr(log.size() - 600) : log;
+    throw Error("CalculiX failed on " + dir + "/" + job + ".inp: ccx " + how + "; likely cause: " + ccx_failure_hint(log) +
+                ". Its log is " + log_path + "; it ends: ..." + tail);
+  }
   return log;
 }
 
@@ -139,6 +208,48 @@ std::map<std::size_t, std::vector<double>> dat_block(const std::vector<std::stri
     } else if (!l.empty() && l.find_first_not_of(' ') != std::string::npos) {
       in_block = false;
     }
+  }
+  return out;
+}
+
+std::vector<Ccx_contact_force> dat_contact_forces(const std::vector<std::string>& lines) {
+  std::vector<Ccx_contact_force> out;
+  const std::string key = " statistics for slave set ";
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& l = lines[i];
+    if (l.rfind(key, 0) != 0) continue;
+    Ccx_contact_force f;
+    const std::size_t ms = l.find(", master set "), at = l.find(" and time ");
+    if (ms == std::string::npos || at == std::string::npos || at < ms)
+      throw Error("CalculiX .dat: unreadable contact statistics line " + std::to_string(i + 1));
+    f.slave = l.substr(key.size(), ms - key.size());
+    f.master = l.substr(ms + 13, at - ms - 13);
+    f.time = std::strtod(l.c_str() + at + 10, nullptr);
+    // The next four lines of numbers: force and moment; centroid and mean normal; moment about
+    // the centroid; area, normal and shear force.
+    std::vector<std::vector<double>> rows;
+    for (std::size_t k = i + 1; k < lines.size() && rows.size() < 4; ++k) {
+      std::istringstream ss(lines[k]);
+      std::vector<double> v;
+      double x;
+      while (ss >> x) v.push_back(x);
+      if (!v.empty() && ss.eof()) rows.push_back(v);
+    }
+    if (rows.size() < 4 || rows[0].size() != 6 || rows[1].size() != 6 || rows[3].size() != 3)
+      throw Error("CalculiX .dat: the contact force block at line " + std::to_string(i + 1) + " is cut short");
+    for (int k = 0; k < 3; ++k) {
+      f.force[k] = rows[0][k];
+      f.moment[k] = rows[0][3 + k];
+      f.centroid[k] = rows[1][k];
+      f.mean_normal[k] = rows[1][3 + k];
+    }
+    f.area = rows[3][0];
+    f.normal_force = rows[3][1];
+    f.shear_force = rows[3][2];
+    bool replaced = false;
+    for (auto& g : out)
+      if (g.slave == f.slave && g.master == f.master) { g = f; replaced = true; } // later times replace earlier ones
+    if (!replaced) out.push_back(f);
   }
   return out;
 }

@@ -63,10 +63,12 @@ Contact_fe_result contact_result(const Fe_model& m, std::size_t index, const std
   std::sort(c.pressure.begin(), c.pressure.end(), [](const Pressure_point& a, const Pressure_point& b) { return a.s < b.s; });
   for (const auto& p : c.pressure)
     if (p.pressure > c.p_max) { c.p_max = p.pressure; c.s_at_p_max = p.s; }
-  // Trapezoid over the chords between neighbouring flank nodes.
+  // Trapezoid over the chords between neighbouring flank nodes (a comparison only: the force
+  // comes from CalculiX's contact totals, set by the caller).
   for (std::size_t i = 1; i < c.pressure.size(); ++i)
-    c.normal_force += 0.5 * (c.pressure[i - 1].pressure + c.pressure[i].pressure) * norm(c.pressure[i].world - c.pressure[i - 1].world);
-  c.normal_force *= m.facewidth;
+    c.pressure_integral += 0.5 * (c.pressure[i - 1].pressure + c.pressure[i].pressure) * norm(c.pressure[i].world - c.pressure[i - 1].world);
+  c.pressure_integral *= m.facewidth;
+  c.normal_force = c.pressure_integral;
   if (!(c.p_max > 0)) {
     c.hertz_note = "no contact pressure on this pair";
     return c;
@@ -126,7 +128,12 @@ Contact_fe_result contact_result(const Fe_model& m, std::size_t index, const std
     }
     c.avg_element_size = n ? sum / n : 0;
   }
-  // Hertz at the FE force.
+  return c;
+}
+
+// Hertz at the contact's FE force, with its signed curvatures.
+void hertz_at_fe_force(const Fe_model& m, Contact_fe_result& c) {
+  if (!(c.p_max > 0)) return;
   try {
     const Elastic_material mat{m.youngs_modulus, m.poisson_ratio};
     c.hertz = hertz_line_contact(c.normal_force / m.facewidth, c.curvature1, c.curvature2, contact_modulus(mat, mat));
@@ -134,7 +141,31 @@ Contact_fe_result contact_result(const Fe_model& m, std::size_t index, const std
   } catch (const Error& e) {
     c.hertz_note = e.what();
   }
-  return c;
+}
+
+// Each contact's force from CalculiX's totals per contact pair (*CONTACT PRINT CF in model.dat).
+// Two contacts on one tooth pair share its total in proportion to their pressure integrals.
+void contact_forces_from_dat(const Fe_model& m, const std::vector<std::string>& dat, std::vector<Contact_fe_result>& cs) {
+  const std::vector<Ccx_contact_force> totals = dat_contact_forces(dat);
+  const Vec2 o1 = m.body[0].pose.centre;
+  for (const Model_contact_pair& p : model_contact_pairs(m)) {
+    const Ccx_contact_force* t = nullptr;
+    for (const auto& f : totals)
+      if (f.slave == p.slave && f.master == p.master) t = &f;
+    if (!t) throw Error("CalculiX's model.dat has no contact force for " + p.slave + " / " + p.master + " (*CONTACT PRINT CF)");
+    double integral = 0;
+    int n = 0;
+    for (const auto& c : cs)
+      if (c.tooth1 == p.tooth1 && c.tooth2 == p.tooth2) { integral += c.pressure_integral; ++n; }
+    for (auto& c : cs) {
+      if (c.tooth1 != p.tooth1 || c.tooth2 != p.tooth2) continue;
+      const double w = integral > 0 ? c.pressure_integral / integral : 1.0 / n;
+      c.force = w * Vec2{t->force[0], t->force[1]};
+      c.normal_force = norm(c.force);
+      c.moment_O1 = w * (t->moment[2] - cross(o1, Vec2{t->force[0], t->force[1]}));
+      c.width_area = w * t->area / m.facewidth;
+    }
+  }
 }
 } // namespace
 
@@ -195,6 +226,9 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const 
   const Gear_maps M1 = gear_maps(m1, "the results of gear 1");
   r.primary = primary_contact(m);
   for (std::size_t i = 0; i < m.contact.contacts.size(); ++i) r.contacts.push_back(contact_result(m, i, contact, id[0], M1));
+  const std::vector<std::string> dat = read_lines(dir + "/model.dat");
+  contact_forces_from_dat(m, dat, r.contacts);
+  for (auto& c : r.contacts) hertz_at_fe_force(m, c);
   {
     double pm = 0;
     for (const auto& c : r.contacts) pm = std::max(pm, c.p_max);
@@ -217,6 +251,8 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const 
       fb.applied = m.torque;
       for (const auto& c : r.contacts) fb.from_contacts += c.normal_force * c.lever1;
       fb.normal_load_expected = lever_share > 0 ? m.torque / lever_share : 0.0;
+      for (const auto& c : r.contacts) fb.moment_O1 += c.moment_O1;
+      fb.moment_relative_error = std::abs(fb.moment_O1) / m.torque - 1.0;
     }
     fb.relative_error = fb.applied > 0 ? fb.from_contacts / fb.applied - 1.0 : 0.0;
     fb.ok = std::abs(fb.relative_error) <= fb.tolerance;
@@ -342,7 +378,7 @@ Fe_results solve_with_calculix(const Fe_model& m, const std::string& dir, const 
   }
   // Rotation of O1 from the .dat file: the ROT node's first displacement, last time.
   {
-    const auto refs = dat_block(read_lines(dir + "/model.dat"), "displacements (vx,vy,vz) for set REFS");
+    const auto refs = dat_block(dat, "displacements (vx,vy,vz) for set REFS");
     const auto it = refs.find(num.rot1);
     if (it != refs.end()) r.rotation1 = it->second.at(0);
   }
