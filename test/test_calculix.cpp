@@ -113,3 +113,30 @@ TEST_CASE("calculix: contact force totals are read per contact pair, the last ti
   dat.resize(dat.size() - 4);
   CHECK_THROWS_WITH(dat_contact_forces(dat), Catch::Contains("cut short"));
 }
+
+TEST_CASE("calculix: ccx's progress lines and the likely cause of a failure are read from its log", "[calculix]") {
+  Ccx_progress p;
+  CHECK_FALSE(p.feed(" increment 3 attempt 1 "));
+  CHECK_FALSE(p.feed(" actual step time=3.500000e-01"));
+  CHECK_FALSE(p.feed(" iteration 1"));
+  CHECK_FALSE(p.feed(" no convergence"));
+  CHECK_FALSE(p.feed(" iteration 2"));
+  const auto done = p.feed(" convergence; the increment size is increased to 2.250000e-01");
+  REQUIRE(done);
+  CHECK(*done == "increment 3 (attempt 1): step time 0.35 of 1, converged in 2 iterations");
+  const auto cut = p.feed(" the increment size is decreased to 3.125000e-03");
+  REQUIRE(cut);
+  CHECK_THAT(*cut, Catch::Contains("decreased"));
+  // Causes, from logs as ccx 2.20 writes them.
+  const std::string start = " increment 1 attempt 1 \n iteration 1\n Number of contact spring elements=";
+  CHECK_THAT(ccx_failure_hint(start + "0\n no convergence\n *ERROR: too many cutbacks\n"), Catch::Contains("no contact closed at the start"));
+  CHECK_THAT(ccx_failure_hint(start + "320\n no convergence\n *ERROR: too many cutbacks\n"),
+             Catch::Contains("too many cutbacks before the first increment converged"));
+  CHECK_THAT(ccx_failure_hint(start + "320\n convergence\n increment 2 attempt 1 \n *ERROR: too many cutbacks\n"),
+             Catch::Contains("too coarse"));
+  CHECK_THAT(ccx_failure_hint(start + "320\n *ERROR in spooles: matrix found to be singular\n"), Catch::Contains("rigid-body motion"));
+  CHECK_THAT(ccx_failure_hint(" *ERROR reading *BOUNDARY: node 12 is not defined\n\n"),
+             Catch::Contains("rejected the input") && Catch::Contains("node 12 is not defined"));
+  CHECK_THAT(ccx_failure_hint(" *ERROR in e_c3d: nonpositive jacobian determinant in element 7\n"), Catch::Contains("inverted"));
+  CHECK_THAT(ccx_failure_hint(start + "320\n"), Catch::Contains("stopped before the end"));
+}
