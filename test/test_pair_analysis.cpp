@@ -222,6 +222,7 @@ TEST_CASE("pair analysis of the spread in data/pairs against the involute closed
   for (const std::string& f : files) {
     const Pair p = job_pair(f);
     INFO(p.name);
+    if (p.g1.from_points || p.g2.from_points) continue; // profile CSVs (cycloidal.toml): no involute closed forms
     const Pair_analysis r = analyse_pair(p.g1, p.g2, p.a);
     for (int s : {0, 1}) {
       const int fl = s == drive_side ? right_flank : left_flank;
