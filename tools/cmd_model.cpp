@@ -259,7 +259,8 @@ void write_solve_outputs(const std::string& dir, const Solved& s, Vtu_encoding e
   out.commit();
 }
 
-// The figures --verify compares, by name: per contact p_max, width and force; von Mises under
+// The figures --verify compares, by name: per contact p_max, widths (semi-ellipse fit to the
+// nodal pressure; CalculiX's area in contact) and force; von Mises under
 // the primary contact; per loaded tooth the fillets' stresses (maximum principal on the loaded
 // fillet, von Mises on both); the torque at O2.
 std::vector<std::pair<std::string, double>> verify_figures(const Fe_results& r) {
@@ -268,6 +269,7 @@ std::vector<std::pair<std::string, double>> verify_figures(const Fe_results& r) 
     const std::string k = "contact " + std::to_string(c.tooth1) + "/" + std::to_string(c.tooth2) + " ";
     f.push_back({k + "p_max_MPa", c.p_max});
     f.push_back({k + "width_fit_mm", c.width_fit});
+    f.push_back({k + "width_area_mm", c.width_area});
     f.push_back({k + "normal_force_N", c.normal_force});
   }
   f.push_back({"von_mises_contact_MPa", r.von_mises_contact});
