@@ -117,6 +117,11 @@ if PATH="$out/fakebin:$PATH" "$gq" solve "$data/paper_pair.toml" -o "$out/failso
 elif [ -e "$out/failsolve/results.json" ] || ! grep -q "CalculiX failed" "$out/err.txt"; then
   echo "FAILED: solve with a failing ccx left results or no message"; fail=1
 else echo "ok: a failing ccx gives an error and no results.json"; fi
+# solve --verify with ccx chosen by path: progress on stderr, the finer solve in verify/, each
+# figure's change in results.json (about 30 s: two solves of the paper's pair).
+if ccx_path=$(command -v ccx); then
+  check "'$gq' solve '$data/paper_pair.toml' -o '$out/verify' --verify --ccx '$ccx_path' --threads 1 >/dev/null 2>'$out/verify.err' && grep -q 'ccx increment 1 (attempt 1)' '$out/verify.err' && grep -q 'verify: contact 0/0 p_max_MPa' '$out/verify.err' && [ -e '$out/verify/verify/results.json' ] && python3 -c \"import json,sys; r=json.load(open('$out/verify/results.json')); v=r['verify']; c={x['figure']: x for x in v['changes']}; f=r['force_balance']; sys.exit(0 if abs(c['contact 0/0 p_max_MPa']['change'])<0.01 and c['contact 0/0 p_max_MPa']['finer']>0 and f['ok'] and abs(f['relative_error'])<0.005 and r['solver']['program']=='$ccx_path' else 1)\"" "solve --verify --ccx PATH: progress, finer solve, changes, force balance"
+else echo "skip: ccx not installed (solve --verify)"; fi
 
 # Command-line conventions: usage errors exit 1 with CLI11's message; --version; the version in the JSON.
 for args in "mesh" "mesh '$data/paper_pair.toml' --nseg 0 -o '$out/u'" "mesh '$data/paper_pair.toml' --bogus -o '$out/u'" \
