@@ -125,6 +125,8 @@ def oddy(q):
 
 def quality(gq, msh):
     r = run([gq, "quality", msh, "--json"])
+    if r.returncode == 3:  # measured, with inverted elements (q["inverted"] > 0): the caller rejects it
+        return json.loads(r.stdout)
     if r.returncode:
         return None
     return json.loads(r.stdout)

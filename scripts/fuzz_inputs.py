@@ -299,7 +299,8 @@ def classify(rc, err, hung, outdir, stdout=b""):
         return "sanitizer", ""
     if rc is not None and rc < 0:
         return "crash", signal.Signals(-rc).name if -rc in [s.value for s in signal.Signals] else str(rc)
-    if rc == 1 and "gearquad: error:" in e:
+    # Exit 3: `gearquad quality` measured a mesh and found it invalid (inverted elements).
+    if rc in (1, 3) and "gearquad: error:" in e:
         msg = e.split("gearquad: error:", 1)[1].strip().split("\n")[0]
         return ("unclear_error" if UNCLEAR.search(msg) else "clean_error"), ""
     if rc == 0:

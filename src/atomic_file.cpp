@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <csignal>
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <string>
@@ -96,13 +97,30 @@ std::string errno_text() { return std::strerror(errno); }
 
 // Where the bytes for `path` go: through symbolic links to the file they name (a link is
 // written through, not replaced), and `direct` for targets that are not regular files (a
-// device, a FIFO, /dev/stdout): those are written in place, never replaced.
+// device, a FIFO) and for the process's own descriptors (/dev/stdout, /dev/fd/N,
+// /proc/self/fd/N: `fd` >= 0), which are written in place, never replaced.
 struct Target {
   std::string path;
   bool direct = false;
+  int fd = -1; // the descriptor a /dev/stdout-like name stands for
 };
 
+// N for /dev/stdout (1), /dev/stderr (2), /dev/fd/N and /proc/self/fd/N, else -1.
+int own_descriptor(const std::string& p) {
+  if (p == "/dev/stdout") return 1;
+  if (p == "/dev/stderr") return 2;
+  if (p == "/dev/stdin") return 0;
+  for (const char* prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    const std::string pre(prefix);
+    if (p.size() > pre.size() && p.compare(0, pre.size(), pre) == 0 &&
+        p.find_first_not_of("0123456789", pre.size()) == std::string::npos && p.size() - pre.size() < 9)
+      return std::stoi(p.substr(pre.size()));
+  }
+  return -1;
+}
+
 Target resolve_target(const std::string& path) {
+  if (const int fd = own_descriptor(path); fd >= 0) return {path, true, fd};
   struct stat st{};
   if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) return {path, true};
   std::string p = path;
@@ -113,7 +131,7 @@ Target resolve_target(const std::string& path) {
     const ssize_t n = ::readlink(p.c_str(), link.data(), link.size());
     if (n <= 0 || static_cast<std::size_t>(n) >= link.size()) break;
     link.resize(static_cast<std::size_t>(n));
-    // /proc/self/fd/N (what /dev/stdout names) is not a path to put a temporary file beside.
+    if (const int fd = own_descriptor(link); fd >= 0) return {path, true, fd};
     if (link.rfind("/proc/", 0) == 0 || link.find(":[") != std::string::npos) return {path, true};
     if (link[0] != '/') {
       const auto slash = p.rfind('/');
@@ -134,14 +152,15 @@ struct Output_files::File final : Sink {
   bool closed = false, moved = false, direct = false;
   std::string held; // direct targets: the whole file, so that patches work on a pipe too
 
+  int own_fd = -1; // direct: the process's descriptor the name stands for, else -1 (opened at commit)
+
   explicit File(const std::string& p) : path(p) {
     const Target t = resolve_target(p);
     direct = t.direct;
-    if (direct) {
-      fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
-      if (fd < 0) throw Error("cannot write '" + path + "' (" + errno_text() + ")");
-      return;
-    }
+    own_fd = t.fd;
+    // Direct targets are opened only when written (commit): a FIFO's open blocks until its
+    // reader opens it, and the reader may read our outputs in order.
+    if (direct) return;
     dest = t.path;
     tmp = dest + ".tmp" + std::to_string(::getpid());
     install_handlers();
@@ -188,8 +207,17 @@ struct Output_files::File final : Sink {
     fd = -1;
     if (r != 0) throw Error("failed writing '" + path + "': " + errno_text());
   }
-  // Direct targets, after every regular file is in place.
+  // Direct targets, after every regular file is in place. /dev/stdout and the like are written
+  // through a duplicate of the descriptor (its offset shared: a redirected stdout is appended
+  // to, not overwritten from its start), after what the program printed there so far.
   void write_direct() {
+    if (own_fd >= 0) {
+      std::fflush(nullptr);
+      fd = ::fcntl(own_fd, F_DUPFD_CLOEXEC, 3);
+    } else {
+      fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+    }
+    if (fd < 0) throw Error("cannot write '" + path + "' (" + errno_text() + ")");
     write_all(held.data(), held.size());
     held.clear();
     const int r = ::close(fd);

@@ -7,7 +7,9 @@
 
 #include <fstream>
 #include <sstream>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <thread>
 
 using namespace gearquad;
@@ -66,4 +68,24 @@ TEST_CASE("output files: a FIFO and a device are written in place, not replaced"
   REQUIRE(::stat("/dev/null", &st) == 0);
   CHECK(S_ISCHR(st.st_mode));
   CHECK(!fs::exists("/dev/null.tmp" + std::to_string(::getpid())));
+}
+
+TEST_CASE("output files: /dev/fd/N is written through the descriptor, at its offset", "[outputs]") {
+  // What `--elements /dev/stdout > file` needs: the bytes go after what was written there
+  // already (the descriptor's offset), and the file is neither replaced nor truncated.
+  namespace fs = std::filesystem;
+  const fs::path dir = gq_test::temp_dir("outputs_fd");
+  const std::string file = (dir / "out.txt").string();
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  REQUIRE(fd >= 0);
+  REQUIRE(::write(fd, "before|", 7) == 7);
+  struct stat before{};
+  REQUIRE(::stat(file.c_str(), &before) == 0);
+  write_file_atomic("/dev/fd/" + std::to_string(fd), "csv|");
+  REQUIRE(::write(fd, "after", 5) == 5);
+  ::close(fd);
+  CHECK(read(file) == "before|csv|after");
+  struct stat now{};
+  REQUIRE(::stat(file.c_str(), &now) == 0);
+  CHECK(now.st_ino == before.st_ino);
 }

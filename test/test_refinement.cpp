@@ -250,7 +250,7 @@ TEST_CASE("auto areas: Table 3 rows at Q, T and C for every tooth in contact", "
 // Random small undercut teeth (z 7-9, x < 0 or asymmetric, nseg 1-3) whose valid base meshes
 // the refinement inverted: the patch map's centre of a template on a strongly skewed element
 // left a template-1 piece non-convex (no smoothing involved).
-TEST_CASE("refinement: template centres never invert a piece of a valid base mesh (undercut reproducers)", "[refinement]") {
+TEST_CASE("refinement: template centres keep every piece valid on the undercut reproducers", "[refinement]") {
   for (const char* name : {"refine_inverts_1.toml", "refine_inverts_2.toml", "refine_inverts_3.toml"}) {
     INFO(name);
     const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/quality/" + name);
