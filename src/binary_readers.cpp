@@ -196,7 +196,7 @@ struct Appended {
 
   std::uint64_t header_int(const char*& p, const char* end) const {
     const std::size_t w = header64 ? 8 : 4;
-    if (p + w > end) throw Error(path + ": appended data ends inside a header");
+    if (static_cast<std::size_t>(end - p) < w) throw Error(path + ": appended data ends inside a header");
     std::uint64_t v = 0;
     if (header64) std::memcpy(&v, p, 8);
     else { std::uint32_t u; std::memcpy(&u, p, 4); v = u; }
@@ -212,17 +212,24 @@ struct Appended {
   std::string decode(const char* p, const char* end) const {
     if (!zlib) {
       const std::uint64_t nb = header_int(p, end);
-      if (p + nb > end) throw Error(path + ": appended array runs past the end of the file");
+      if (nb > static_cast<std::uint64_t>(end - p)) throw Error(path + ": appended array runs past the end of the file");
       return std::string(p, p + nb);
     }
 #ifdef GEARQUAD_HAVE_ZLIB
     const std::uint64_t nblocks = header_int(p, end), bsize = header_int(p, end), last = header_int(p, end);
+    // Sizes from the file are checked against the file before anything is allocated for them.
+    if (nblocks > static_cast<std::uint64_t>(end - p) / (header64 ? 8 : 4))
+      throw Error(path + ": a compressed array declares " + std::to_string(nblocks) + " blocks, more than the file holds");
     std::vector<std::uint64_t> cs(nblocks);
     for (auto& v : cs) v = header_int(p, end);
     std::string out;
     for (std::uint64_t b = 0; b < nblocks; ++b) {
       const std::uint64_t want = (b + 1 == nblocks && last) ? last : bsize;
-      if (p + cs[b] > end) throw Error(path + ": compressed block runs past the end of the file");
+      if (cs[b] > static_cast<std::uint64_t>(end - p)) throw Error(path + ": compressed block runs past the end of the file");
+      // zlib expands at most about 1032:1; a larger declared size is corrupt.
+      if (want > 1032 * cs[b] + 64)
+        throw Error(path + ": a compressed block declares " + std::to_string(want) + " bytes from " + std::to_string(cs[b]) +
+                    ", more than zlib can expand to");
       const std::size_t at = out.size();
       out.resize(at + want);
       uLongf got = static_cast<uLongf>(want);
@@ -297,7 +304,12 @@ Read_mesh read_vtu_appended(const std::string& path, const std::string& s) {
       if (points || attr(tag, "Name") == name) {
         if (attr(tag, "format") != "appended")
           throw Error(path + ": DataArray format='" + attr(tag, "format") + "' mixed with appended data is not read");
-        return values(path, attr(tag, "type"), A.array(std::stoull(attr(tag, "offset"))));
+        const std::string off = attr(tag, "offset");
+        const auto digits = off.find_first_not_of('0');
+        if (off.empty() || off.find_first_not_of("0123456789") != std::string::npos ||
+            (digits != std::string::npos && off.size() - digits > 19))
+          throw Error(path + ": DataArray offset='" + off + "' is not a byte offset");
+        return values(path, attr(tag, "type"), A.array(digits == std::string::npos ? 0 : std::stoull(off.substr(digits))));
       }
       p = close;
     }

@@ -128,6 +128,7 @@ Read_mesh read_msh(const std::string& path) {
             c >> id;
             while (c >> v) nv.push_back(v);
             const int k = nodes_of(type);
+            if (k > 0 && nv.size() < static_cast<std::size_t>(k)) L.fail("element line has too few nodes");
             if (k == 3 || k == 4) nv.resize(k);
             // Second-order quads (9 and 8 nodes) are measured on their corner nodes, listed first.
             if (type == 10 || type == 16) {
@@ -197,8 +198,13 @@ Read_mesh read_inp(const std::string& path) {
         const auto tp = k.find("type=");
         const std::string type = tp == std::string::npos ? "" : k.substr(tp + 5, k.find_first_of(", ", tp + 5) - tp - 5);
         elem_nodes = (type.find('3') != std::string::npos && type.find("4") == std::string::npos) ? 3 : 4;
-        if (type.find('8') != std::string::npos) elem_nodes = 8; // CPE8, CPS8, CAX8: corners first
-        else if (type.find('6') != std::string::npos) elem_nodes = 0;
+        // Second-order 2D quads (CPE8, CPS8, CAX8, CGAX8, CPEG8 and their R variants): corners
+        // first. Other 8- and 6-node types (C3D8, S8R, M3D8, CPE6) are not planar quads.
+        bool quad8 = false;
+        for (const char* q : {"cpe8", "cps8", "cax8", "cgax8", "cpeg8"}) quad8 = quad8 || type.rfind(q, 0) == 0;
+        if (quad8) elem_nodes = 8;
+        else if (type.find('8') != std::string::npos || type.find('6') != std::string::npos || type.find("3d") != std::string::npos)
+          elem_nodes = 0;
       }
       continue;
     }
