@@ -48,6 +48,13 @@ bool parse_double(const std::string& s, double& v) {
   return end == t.c_str() + t.size() && std::isfinite(v);
 }
 
+// A length for messages: 6 significant digits (0.0009, 5e-06), not std::to_string's 6 decimals.
+std::string mm(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 std::string where(const Profile_points& pp, int line) { return pp.source + ":" + std::to_string(line); }
 
 std::string source_name(const Profile_points& pp) { return pp.source.empty() ? "profile points" : pp.source; }
@@ -124,7 +131,7 @@ void drop_close_points(Profile_points& pp, double tol) {
       line.push_back(lines ? c.line[k] : -static_cast<int>(k) - 1);
     }
     if (pts.size() < 2 || pts.front() == pts.back())
-      throw Error(source_name(pp) + ": curve " + slot_name(s) + " has all its points within " + std::to_string(tol) +
+      throw Error(source_name(pp) + ": curve " + slot_name(s) + " has all its points within " + mm(tol) +
                   " mm of each other; give the curve's points, or a smaller profile_tolerance");
     c.points = std::move(pts);
     c.line = std::move(line);
@@ -136,14 +143,14 @@ void drop_close_points(Profile_points& pp, double tol) {
 double snap_curve_ends(Profile_points& pp, const Profile_tooth_params& prm, double tol) {
   auto& LF = pp.curves[0]; auto& LP = pp.curves[1]; auto& TL = pp.curves[2];
   auto& RP = pp.curves[3]; auto& RF = pp.curves[4];
-  const std::string tol_note = " (tolerance " + std::to_string(tol) + " mm: profile_tolerance in the job)";
+  const std::string tol_note = " (tolerance " + mm(tol) + " mm: profile_tolerance in the job)";
   auto join = [&](Profile_points::Curve_points& a, bool a_end, int b_slot, const char* an, const char* bn) {
     Profile_points::Curve_points& b = pp.curves[b_slot];
     Vec2& pa = a_end ? a.points.back() : a.points.front();
     Vec2& pb = b.points.front();
     if (norm(pa - pb) > tol)
       throw Error(where_point(pp, b_slot, 0) + ": " + bn + " must start where " + an + (a_end ? " ends" : " starts") +
-                  " (gap " + std::to_string(norm(pa - pb)) + " mm" + tol_note + "); curves run top_land left to right, "
+                  " (gap " + mm(norm(pa - pb)) + " mm" + tol_note + "); curves run top_land left to right, "
                   "profiles from the tip down, fillets from the profile to the rim side");
     pb = pa;
   };
@@ -160,15 +167,15 @@ double snap_curve_ends(Profile_points& pp, const Profile_tooth_params& prm, doub
   if (off_line(p5, -side) > tol || p5.y <= 0)
     throw Error(where_point(pp, 0, static_cast<int>(LF.points.size()) - 1) + ": left_fillet must end on the left rim side (the radial line at -180/z = " +
                 std::to_string(-180.0 / prm.teeth) + " deg from the tooth axis); it is " +
-                std::to_string(off_line(p5, -side)) + " mm off" + tol_note);
+                mm(off_line(p5, -side)) + " mm off" + tol_note);
   if (off_line(p6, side) > tol || p6.y <= 0)
     throw Error(where_point(pp, 4, static_cast<int>(RF.points.size()) - 1) + ": right_fillet must end on the right rim side (the radial line at +180/z = " +
                 std::to_string(180.0 / prm.teeth) + " deg from the tooth axis); it is " +
-                std::to_string(off_line(p6, side)) + " mm off" + tol_note);
+                mm(off_line(p6, side)) + " mm off" + tol_note);
   const double r5 = norm(p5), r6 = norm(p6);
   if (std::abs(r5 - r6) > tol)
     throw Error(where_point(pp, 4, static_cast<int>(RF.points.size()) - 1) + ": the fillets must end at the same radius so that teeth can share rim sides "
-                "(left " + std::to_string(r5) + " mm, right " + std::to_string(r6) + " mm" + tol_note + ")");
+                "(left " + mm(r5) + " mm, right " + mm(r6) + " mm" + tol_note + ")");
   const double rf = 0.5 * (r5 + r6);
   p5 = from_polar_y(rf, -side);
   p6 = from_polar_y(rf, side);

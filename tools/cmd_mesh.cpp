@@ -162,6 +162,7 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   r["gearquad_version"] = version();
   r["job"] = job_path;
   r["gear"] = o.gear;
+  r["tooth"] = bm.section.tooth.description; // for profile CSVs with profile_fit: the fit's RMS and maximum deviation
   r["method"] = method;
   r["teeth"] = bm.section.size();
   std::size_t nb = 0;
