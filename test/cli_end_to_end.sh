@@ -83,6 +83,13 @@ check "python3 -c \"import json,sys; r=json.load(open('$pp/report.json')); t=r['
 for f in "$pp/mesh.msh" "$pp/mesh.vtu" "$out/argyris/mesh.msh" "$out/ascii/mesh.msh" "$out/ascii/mesh.vtu" "$out/zlib/mesh.vtu"; do
   check "'$gq' quality '$f' --json > '$out/q.json' && python3 -c \"import json,sys; q=json.load(open('$out/q.json')); sys.exit(0 if q['elements']>0 and q['inverted']==0 else 1)\"" "quality $(basename "$f")"
 done
+# quality: exit 3 on a mesh with an inverted element (summary still printed), an error on a
+# file without quads, and --elements /dev/stdout into a redirected file: CSV then summary.
+printf '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n6\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n5 2 0.5 0\n6 2 1 0\n$EndNodes\n$Elements\n3\n1 3 2 1 1 1 2 3 4\n2 3 2 1 1 2 5 6 3\n3 3 2 1 1 1 4 3 2\n$EndElements\n' > "$out/inverted.msh"
+check "'$gq' quality '$out/inverted.msh' > '$out/inv.txt' 2> '$out/inv.err'; [ \$? -eq 3 ] && grep -q 'inverted: 1' '$out/inv.txt' && grep -q 'gearquad: error: .*invalid: 1 inverted' '$out/inv.err'" "quality exits 3 on an inverted element"
+printf '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 2 2 1 1 1 2 3\n$EndElements\n' > "$out/tri.msh"
+check "! '$gq' quality '$out/tri.msh' >/dev/null 2> '$out/tri.err' && grep -q 'no quadrilaterals to measure (1 triangles' '$out/tri.err'" "quality refuses a file without quads"
+check "'$gq' quality '$out/paper_pair/mesh/mesh.vtu' --elements /dev/stdout > '$out/elements_stdout.txt' && head -1 '$out/elements_stdout.txt' | grep -q '^element,oddy' && grep -q 'Oddy f_O' '$out/elements_stdout.txt' && [ \$(grep -c '^[0-9]' '$out/elements_stdout.txt') -eq \$(python3 -c \"import json; print(json.load(open('$out/paper_pair/mesh/report.json'))['mesh']['elements'])\") ]" "quality --elements /dev/stdout into a redirected file"
 if "$py" -c "import vtk" >/dev/null 2>&1; then
   check "$py '$(dirname "$0")/oddy_vs_vtk.py' '$gq' '$out/oddy'" "Oddy agrees with vtkMeshQuality on random quads"
 fi
