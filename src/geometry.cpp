@@ -269,13 +269,27 @@ Tooth make_rack_tooth(const Rack_gear_params& P) {
   t.tip_radius = ra;
   t.root_radius = rf;
   const double height = ra - rf;
-  t.rim_radius = P.rim_inner_radius > 0.0 ? P.rim_inner_radius : rf - height;
   if (P.rim_inner_radius < 0.0) throw Error("rim_inner_radius = " + fmt(P.rim_inner_radius) + " mm: must be positive (or 0 for the default)");
   const double min_rim = P.min_rim_thickness_coef * m;
-  if (!(t.rim_radius > 0.0) || rf - t.rim_radius < min_rim)
-    throw Error("rim_inner_radius = " + fmt(t.rim_radius) + " mm leaves a rim of " + fmt(rf - t.rim_radius) +
-                " mm below the root circle (" + fmt(rf) + " mm); the minimum is " + fmt(min_rim) +
-                " mm (min_rim_thickness_coef x m): lower rim_inner_radius");
+  if (P.rim_inner_radius > 0.0) {
+    t.rim_radius = P.rim_inner_radius;
+    if (rf - t.rim_radius < min_rim)
+      throw Error("rim_inner_radius = " + fmt(t.rim_radius) + " mm leaves a rim of " + fmt(rf - t.rim_radius) +
+                  " mm below the root circle (" + fmt(rf) + " mm); the minimum is " + fmt(min_rim) +
+                  " mm (min_rim_thickness_coef x m): lower rim_inner_radius to at most " + fmt(rf - min_rim) + " mm");
+  } else {
+    // Default: a rim as deep as the tooth, but never inside a quarter of the root radius (small
+    // pinions, whose root radius is below the tooth height, would get none, and a rim circle
+    // near the centre makes slivers of the bottom patches).
+    t.rim_radius = std::max(rf - height, 0.25 * rf);
+    if (rf - t.rim_radius < min_rim)
+      throw Error("the default rim is " + fmt(rf - t.rim_radius) + " mm thick (inner radius " + fmt(t.rim_radius) +
+                  " mm: the root radius " + fmt(rf) + " mm minus the tooth height, at least a quarter of the root radius), "
+                  "below the minimum of " + fmt(min_rim) + " mm (min_rim_thickness_coef x m): " +
+                  (rf - height >= 0.25 * rf ? "give rim_inner_radius of at most " + fmt(rf - min_rim) + " mm"
+                                            : "the root circle is too small for a rim; increase profile_shift or teeth, "
+                                              "or lower min_rim_thickness_coef"));
+  }
 
   // The rack tooth that cuts one tooth space: its left side generates this tooth's right flank
   // and its right side the next tooth's left flank. Its tip land (at the dedendum line) between

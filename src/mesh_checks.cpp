@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <unordered_map>
 
 namespace gearquad {
@@ -127,6 +128,48 @@ double min_scaled_jacobian(const Mesh& m) {
     }
   }
   return best;
+}
+
+Shape_floor check_shape_floor(const Mesh& m, double min_sj, double min_ratio) {
+  Shape_floor r;
+  double worst_badness = 0; // how far below a floor, as a fraction of it
+  for (Face_index f : m.faces()) {
+    if (m.degree(f) != 4) continue; // check_mesh reports those
+    const std::array<Vec2, 4> q = quad_points(m, f);
+    double sj = 1e300, shortest = 1e300, longest = 0;
+    for (int c = 0; c < 4; ++c) {
+      const Vec2 a = q[(c + 1) % 4] - q[c], b = q[(c + 3) % 4] - q[c];
+      sj = std::min(sj, cross(a, b) / (norm(a) * norm(b)));
+      shortest = std::min(shortest, norm(a));
+      longest = std::max(longest, norm(a));
+    }
+    const double ratio = longest > 0 ? shortest / longest : 0.0;
+    if (!(sj >= 0)) sj = 0; // zero-length edges: no angle
+    r.scaled_jacobian = std::min(r.scaled_jacobian, sj);
+    r.edge_ratio = std::min(r.edge_ratio, ratio);
+    if (sj >= min_sj && ratio >= min_ratio) continue;
+    ++r.below;
+    const double badness = std::max(sj < min_sj ? 1 - sj / min_sj : 0.0, ratio < min_ratio ? 1 - ratio / min_ratio : 0.0);
+    if (r.below == 1 || badness > worst_badness) {
+      worst_badness = badness;
+      r.worst = f;
+      r.centre = (q[0] + q[1] + q[2] + q[3]) * 0.25;
+    }
+  }
+  if (r.below == 0) return r;
+  char where[160];
+  std::snprintf(where, sizeof where, " near (%.6g, %.6g)", r.centre.x, r.centre.y);
+  std::string at = where;
+  if (const auto maps = find_gear_maps(m)) {
+    const int p = maps->patch[r.worst];
+    if (p >= 0 && p < 8) at = std::string(" in patch ") + "ABCDEFGH"[p] + " of tooth " + std::to_string(maps->tooth[r.worst]) + at;
+  }
+  char nums[200];
+  std::snprintf(nums, sizeof nums, "smallest scaled Jacobian %.3g (floor %.3g), smallest edge ratio %.3g (floor %.3g)",
+                r.scaled_jacobian, min_sj, r.edge_ratio, min_ratio);
+  r.problem = std::to_string(r.below) + " element" + (r.below == 1 ? " is" : "s are") + " below the shape floor, the worst" +
+              at + ": " + nums;
+  return r;
 }
 
 } // namespace gearquad

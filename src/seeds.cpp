@@ -49,11 +49,15 @@ std::vector<double> gp_ratio(int n, double q) {
   return from_sizes(h);
 }
 
-// n segments starting with size h0 whose geometric sizes fill exactly L.
+// n segments starting with size h0 whose geometric sizes fill exactly L. A curve too short for
+// n segments of h0 is divided uniformly: a progression shrinking away from its smallest
+// neighbour would put slivers at the far end (down to 1e-6 of the curve at nseg = 1 with the
+// paper's counts).
 std::vector<double> gp_first(int n, double h0, double L) {
   if (n == 1) return {0.0, 1.0};
+  if (!(n * h0 < L)) return uniform(n);
   auto sum = [&](double q) { double s = 0, p = 1; for (int k = 0; k < n; ++k) { s += p; p *= q; } return h0 * s; };
-  double lo = std::log(1e-6), hi = std::log(1e6);
+  double lo = 0.0, hi = std::log(1e6); // log of the ratio: it grows, as n h0 < L
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     (sum(std::exp(mid)) < L ? lo : hi) = mid;
@@ -131,6 +135,16 @@ void check_tooth_size(double elements, const Seeding_options& o, bool at_least, 
                 " (about 1.6 kB each through the pipeline); lower mesh.nseg or the counts");
 }
 
+// A progression's count capped so that the curve's segments are on average no shorter than the
+// element size h across its patch over max_aspect: the count the geometry needs. Without the cap
+// a progression from a tiny segment (a narrow top land's) to a small one (a small fillet's) along
+// a long profile takes hundreds of segments (n3 = 347 at nseg 6 on one gear): its count grows
+// as L ln(b/a) / b.
+double aspect_capped(double n, double L, double h, double max_aspect) {
+  if (!(h > 0) || std::isnan(n)) return n;
+  return std::min(n, std::max(1.0, std::ceil(max_aspect * L / h)));
+}
+
 // A count rounded from a progression (as round_count), refused before it is converted to int
 // when it is not a number or beyond the element limit.
 double progression_count(double n, const char* what) {
@@ -191,6 +205,8 @@ std::string check_requirements(const std::array<int, 24>& n, bool shared) {
 
 Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared) {
   if (!(o.max_elements > 0)) throw Error("mesh: max_elements = " + show(o.max_elements) + ": must be positive");
+  if (!(o.max_aspect >= 1 && std::isfinite(o.max_aspect)))
+    throw Error("mesh: max_aspect = " + show(o.max_aspect) + ": must be a finite number of at least 1");
   Scheme S(d);
   Seeds& s = S.s;
   if (o.explicit_divisions) {
@@ -235,7 +251,10 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   // IIa / IIIa: counts from the progressions along c18 and c19.
   const double a18 = S.elem(2, 3), b18 = S.elem(16, 10);
   const double a19 = S.elem(16, 10), b19 = S.elem(7, 4);
-  const double n2c = gp_count(S.L[18], a18, b18), n3c = gp_count(S.L[19], a19, b19);
+  // Patches C and D: c18 and c19 against c2, c16 and c7 (nseg segments each) across them.
+  const double hC = (S.L[2] + S.L[16]) / (2 * D), hD = (S.L[7] + S.L[16]) / (2 * D);
+  const double n2c = aspect_capped(gp_count(S.L[18], a18, b18), S.L[18], hC, o.max_aspect);
+  const double n3c = aspect_capped(gp_count(S.L[19], a19, b19), S.L[19], hD, o.max_aspect);
   const double dII = given.II > 0 ? given.II * D : progression_count(n2c, "IIa (c18)");
   const double dIII = given.III > 0 ? given.III * D : progression_count(n3c, "IIIa (c19)");
   const std::string so_far = "nseg = " + std::to_string(nseg) + " and the counts of operations II and III";
@@ -267,8 +286,11 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   // IV-GP: profiles and the axis segment c15 with the averaged count.
   const double a3 = S.elem(4, 1), b3 = S.elem(2, 3);
   const double a6 = S.elem(5, 2), b6 = S.elem(7, 4);
-  const double dIV = given.IV > 0 ? given.IV * D
-                                  : progression_count(0.5 * (gp_count(S.L[3], a3, b3) + gp_count(S.L[6], a6, b6)), "IV (c3, c6)");
+  // Patches A and B: the profiles against c18/c4 and c19/c5 across them.
+  const double hA = (S.L[18] + S.L[4]) / (2 * nII), hB = (S.L[19] + S.L[5]) / (2 * nIII);
+  const double n3 = aspect_capped(gp_count(S.L[3], a3, b3), S.L[3], hA, o.max_aspect);
+  const double n6 = aspect_capped(gp_count(S.L[6], a6, b6), S.L[6], hB, o.max_aspect);
+  const double dIV = given.IV > 0 ? given.IV * D : progression_count(0.5 * (n3 + n6), "IV (c3, c6)");
   check_tooth_size(elements_of(D, nII, nIII, dIV, given_or_1(given.V)), o, !(given.V > 0),
                    "nseg = " + std::to_string(nseg) + " and the counts of operations II, III and IV");
   const int nIV = static_cast<int>(dIV);
@@ -276,9 +298,12 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   s.t[6] = gp_between(nIV, a6, b6);
   s.t[15] = gp_between(nIV, 0.5 * (S.elem(4, 9) + S.elem(5, 9)), S.elem(16, 10));
   // V-U: rim sides below Q14/Q15 and the axis below Q13, uniformly with one count.
-  const double n11 = S.L[11] / (0.5 * (S.elem(9, 14) + S.elem(13, 7)));
-  const double n12 = S.L[12] / (0.5 * (S.elem(10, 15) + S.elem(14, 8)));
-  const double n17 = S.L[17] / (0.5 * (S.elem(16, 13) + 0.5 * (S.elem(13, 16) + S.elem(14, 16))));
+  // Patches G and H: c11, c17, c12 against c13/c22 and c14/c23 across them.
+  const double hG = (S.L[13] + S.L[22]) / (2 * D), hH = (S.L[14] + S.L[23]) / (2 * D);
+  const double n11 = aspect_capped(S.L[11] / (0.5 * (S.elem(9, 14) + S.elem(13, 7))), S.L[11], hG, o.max_aspect);
+  const double n12 = aspect_capped(S.L[12] / (0.5 * (S.elem(10, 15) + S.elem(14, 8))), S.L[12], hH, o.max_aspect);
+  const double n17 = aspect_capped(S.L[17] / (0.5 * (S.elem(16, 13) + 0.5 * (S.elem(13, 16) + S.elem(14, 16)))), S.L[17],
+                                   0.5 * (hG + hH), o.max_aspect);
   const double dV = given.V > 0 ? given.V * D : progression_count((n11 + n12 + n17) / 3.0, "V (c11, c17, c12)");
   check_tooth_size(elements_of(D, nII, nIII, nIV, dV), o, false,
                    "nseg = " + std::to_string(nseg) + " and the counts of operations II-V");

@@ -154,7 +154,23 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   t = P.begin("checking the mesh");
   const Validity v = check_mesh(mesh);
   timing["validity"] = P.done(t, "validity checked");
-  if (v.inverted || !v.conformal) throw Error("the mesh is invalid: " + v.problem);
+  if (v.inverted || !v.conformal) {
+    const bool base_ok = !use_argyris && run.refined && [&] { const Validity b = check_mesh(run.base.mesh); return b.conformal && !b.inverted; }();
+    throw Error("gear " + std::to_string(o.gear) + ": the mesh is invalid: " + v.problem +
+                (base_ok ? " (the base mesh is valid: the refinement made them; --no-refine meshes this gear)" : ""));
+  }
+  // No element below the shape floor at exit 0: say which stage made it.
+  const Shape_floor shape = check_shape_floor(mesh);
+  if (shape.below) {
+    const std::string counts = "try another mesh.nseg, leave out mesh.counts_per_nseg, or give mesh.divisions";
+    std::string why;
+    if (use_argyris) why = "the Argyris mesh's counts make it; use the proposed method";
+    else if (run.refined && check_shape_floor(run.base.mesh).below == 0) // smoothing moved the refined mesh's nodes only
+      why = "the base mesh is above the floor and the refinement or smoothing made it (--no-refine meshes this gear)";
+    else if (run.smoothing && !run.refined) why = "the base mesh or its smoothing made it (try --no-smooth), or " + counts;
+    else why = "the base mesh's counts make it: " + counts;
+    throw Error("gear " + std::to_string(o.gear) + ": " + shape.problem + "; " + why);
+  }
   Svg_options so;
   so.draw_nodes = nodes;
   so.window = oo.window;
@@ -181,7 +197,9 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   r["seeding"] = explicit_div ? "explicit" : "automatic";
   if (!explicit_div) r["nseg"] = o.nseg > 0 ? o.nseg : job.seeding.nseg;
   r["validity"] = {{"conformal", v.conformal}, {"inverted", v.inverted}, {"hanging_nodes", v.hanging_nodes},
-                   {"boundary_loops", v.boundary_loops}, {"euler_characteristic", v.euler_characteristic}};
+                   {"boundary_loops", v.boundary_loops}, {"euler_characteristic", v.euler_characteristic},
+                   {"scaled_jacobian_min", shape.scaled_jacobian}, {"scaled_jacobian_floor", scaled_jacobian_floor},
+                   {"edge_ratio_min", shape.edge_ratio}, {"edge_ratio_floor", edge_ratio_floor}};
   r["quality"] = quality_json(quality);
   nlohmann::ordered_json pts;
   for (int i = 1; i <= 16; ++i) pts[point_name(i)] = {bm.decomposition.points[i].x, bm.decomposition.points[i].y};

@@ -27,4 +27,24 @@ double boundary_polygon_area(const Mesh& mesh);
 /// Smallest scaled Jacobian over all corners of all faces.
 double min_scaled_jacobian(const Mesh& mesh);
 
+/// The floor of element shape that `gearquad mesh` writes at exit 0: every corner's scaled
+/// Jacobian at least scaled_jacobian_floor (a parallelogram's angle of 2.9 degrees), and every
+/// element's shortest edge at least edge_ratio_floor of its longest (a sliver of two nearly
+/// coincident node pairs has right angles but no area to speak of).
+constexpr double scaled_jacobian_floor = 0.05;
+constexpr double edge_ratio_floor = 1e-3;
+
+struct Shape_floor {
+  std::size_t below = 0;       ///< quads below either floor
+  double scaled_jacobian = 1;  ///< the smallest over the mesh
+  double edge_ratio = 1;       ///< the smallest shortest-over-longest edge
+  Face_index worst;            ///< the element with the smallest scaled Jacobian or edge ratio
+  Vec2 centre;                 ///< its centroid
+  std::string problem;         ///< empty when no element is below; else where and how bad
+};
+/// Every quad against scaled_jacobian_floor and edge_ratio_floor; the message names the worst
+/// element's patch and tooth (when the mesh has gearquad's maps) and position.
+Shape_floor check_shape_floor(const Mesh& mesh, double min_scaled_jacobian = scaled_jacobian_floor,
+                              double min_edge_ratio = edge_ratio_floor);
+
 } // namespace gearquad

@@ -27,6 +27,11 @@ struct Seeding_options {
   /// progression, as in §3.3. The paper's meshes have II = III = 2, IV = 6, V = 1.
   struct Counts_per_nseg { int II = 0, III = 0, IV = 0, V = 0; };
   Counts_per_nseg counts_per_nseg;
+  /// The counts the scheme takes from progressions (II-V; not the given ones) are capped so
+  /// that a curve's segments are on average no shorter than the element size across its patch
+  /// over max_aspect: a narrow top land or a small fillet beside a long profile would otherwise
+  /// give hundreds of segments per curve. The paper's tooth is far below the cap.
+  double max_aspect = 4.0;
   /// When true, `divisions[1..23]` are used as given (validated against R1-R7); else the
   /// automatic scheme computes them from nseg.
   bool explicit_divisions = false;
