@@ -431,7 +431,7 @@ KINDS = [
     ("tip_below_mate_root", r"reaches below the (other's )?root circle"),
     ("tips_do_not_reach", r"tip circles .*do not"),
     ("pitch_off_profile", r"operating pitch circle .*misses"),
-    ("no_contact", r"never meet|no flank pair meshes|no contact"),
+    ("no_contact", r"never meet|no flank pair meshes|no contact|no tooth pair touches"),
     ("coast_interference", r"coast \(left\) flanks interfere"),
     ("size_limit", r"more than the limit of"),
     ("self_intersection", r"tooth boundary intersects itself"),
@@ -549,15 +549,16 @@ def classify_error(d, g, cmd_kind, msg):
     return "defect", kind, msg
 
 
-def run_design(args, d, g, command, work):
-    """Runs one command for gear g (or the pair for 'model'); returns an outcome dict."""
+def run_design(args, d, g, command, work, cli=None):
+    """Runs one command for gear g (or the pair for 'model'), with the design's command line or
+    `cli` (a saved reproducer's); returns an outcome dict."""
     os.makedirs(work, exist_ok=True)
     job = os.path.join(work, "job.toml")
     with open(job, "w") as f:
         f.write(job_toml(d))
     out = os.path.join(work, "out")
     shutil.rmtree(out, ignore_errors=True)
-    cli = cli_args(d, g, command)
+    cli = cli or cli_args(d, g, command)
     cmd = [args.gearquad] + cli[:1] + [job, "-o", out, "--quiet"] + cli[1:]
     rc, so, se, secs = run(cmd, args.timeout, args.mem_gb)
     res = {"design": d["index"], "seed": d["seed"], "gear": g, "command": command, "cli": cli, "seconds": round(secs, 2)}
@@ -672,7 +673,7 @@ def replay(args):
         design = json.loads(re.search(r"^# design: (.*)$", text, re.M).group(1))
         g = int(run_line[run_line.index("--gear") + 1]) if "--gear" in run_line else 0
         work = os.path.join(args.out, "replay", name[:-5])
-        res = run_design(args, design, g, run_line[0], work)
+        res = run_design(args, design, g, run_line[0], work, run_line)
         got = "valid" if res["cls"] == "valid" else f"{'error' if res['cls'] == 'legitimate' else 'defect'} {res['kind']}"
         ok = got == expect
         failed += not ok

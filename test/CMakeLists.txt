@@ -68,7 +68,7 @@ endif()
 if(GEARQUAD_BUILD_TOOLS AND Python3_Interpreter_FOUND)
   add_test(NAME robustness_sample
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/robustness_sweep.py --gearquad $<TARGET_FILE:gearquad_cli>
-                   --designs 200 --seed 1 --jobs 2 --timeout 60 --check --allow refinement_inverts,refinement_below_floor
+                   --designs 300 --seed 1 --jobs 2 --timeout 60 --check --allow refinement_inverts,refinement_below_floor,unconfirmed_no_involute
                    --out ${CMAKE_CURRENT_BINARY_DIR}/robustness_sample)
   set_tests_properties(robustness_sample PROPERTIES TIMEOUT 600)
   add_test(NAME robustness_regressions

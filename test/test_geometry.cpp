@@ -351,3 +351,26 @@ TEST_CASE("geometry: an asymmetric rack is rejected only when its tip land is tr
     CHECK_NOTHROW(make_rack_tooth(p));
   }
 }
+
+// The robustness sweep (issue 15): 110 runs failed because the default rim radius (root radius
+// minus tooth height) came out <= 0 on small pinions, with a message to lower rim_inner_radius.
+TEST_CASE("geometry: the default rim of a small pinion, and the messages when no rim fits", "[geometry]") {
+  auto p = gq_test::paper_gear();
+  p.teeth = 6;
+  p.profile_shift = 0.2; // root radius 3.9 mm, below the tooth height 4.5 mm
+  const Tooth t = make_rack_tooth(p);
+  CHECK_THAT(t.root_radius, WithinAbs(3.9, 1e-12));
+  CHECK_THAT(t.rim_radius, WithinAbs(0.25 * 3.9, 1e-12)); // a quarter of the root radius
+  // Where the tooth-height rim is deeper than a quarter, it stays as it was.
+  CHECK_THAT(make_rack_tooth(gq_test::paper_gear()).rim_radius, WithinAbs(23.0, 1e-12));
+  // A root circle too small for any rim: raise the shift or the teeth, not "lower rim_inner_radius".
+  p.teeth = 5;
+  p.profile_shift = -0.6; // root radius 1.3 mm, three quarters of it 0.975 < 1 mm = 0.5 m
+  CHECK_THROWS_WITH(make_rack_tooth(p), Catch::Contains("the default rim is 0.975 mm thick") &&
+                                            Catch::Contains("root circle is too small for a rim") &&
+                                            !Catch::Contains("lower rim_inner_radius"));
+  // An explicit rim that is too deep: the message says how far to lower it.
+  p = gq_test::paper_gear();
+  p.rim_inner_radius = 27.3;
+  CHECK_THROWS_WITH(make_rack_tooth(p), Catch::Contains("lower rim_inner_radius to at most 26.5 mm"));
+}

@@ -1,6 +1,8 @@
 #include "test_common.h"
 
 #include "gearquad/error.h"
+#include "gearquad/base_mesh.h"
+#include "gearquad/mesh_checks.h"
 #include "gearquad/seeds.h"
 
 #include <cmath>
@@ -163,4 +165,112 @@ TEST_CASE("seeds: sizes that cannot fit in memory are refused before allocating,
   CHECK_THROWS_WITH(seed_curves(d, e, false), Catch::Contains("n3 ratio = nan"));
   CHECK_THROWS_WITH(geometric_parameters(std::numeric_limits<int>::max(), 2.0), Catch::Contains("limit of 100000000"));
   CHECK_THROWS_WITH(geometric_parameters(4, std::numeric_limits<double>::infinity()), Catch::Contains("ratio = inf"));
+}
+
+namespace {
+Rack_gear_params rack(double m, int z, double al, double ar, double rho_l, double rho_r, double ha, double hf, double x,
+                      double thinning) {
+  Rack_gear_params p;
+  p.module = m;
+  p.teeth = z;
+  p.flank[0] = {al, rho_l};
+  p.flank[1] = {ar, rho_r};
+  p.addendum_coef = ha;
+  p.dedendum_coef = hf;
+  p.profile_shift = x;
+  p.thinning = thinning;
+  return p;
+}
+// Size of curve c's segment at its start (end = false) or end.
+double segment(const Gear_model& g, int c, bool end) {
+  const auto& t = g.seeds.t[c];
+  return (end ? t.back() - t[t.size() - 2] : t[1] - t[0]) * g.decomposition.curves[c].length();
+}
+} // namespace
+
+// Gears found by scripts/robustness_sweep.py (seed 1, designs 1112, 1121, 26): with the paper's
+// counts a curve seeded from its smallest neighbour (IIb) could be too short for its count, and
+// the progression then shrank to slivers of 1e-6 of the curve at its far end (f_O 2e10, or
+// "patch C folds").
+TEST_CASE("seeds: IIb progressions never shrink away from their smallest neighbour (no slivers)", "[seeds]") {
+  struct Case { Rack_gear_params p; int nseg; };
+  const Case cases[] = {{rack(2.989, 22, 19.23, 19.23, 0.196, 0.196, 1.287, 1.438, -0.423, 0), 1},
+                        {rack(3.036, 15, 13.91, 13.91, 0.241, 0.241, 1.073, 1.426, -0.551, 0), 2},
+                        {rack(0.798, 20, 13.39, 13.39, 0.233, 0.233, 0.83, 1.317, -0.233, 0.0154), 4},
+                        {gq_test::paper_gear(), 2}};
+  for (const Case& k : cases) {
+    Seeding_options o;
+    o.nseg = k.nseg;
+    o.counts_per_nseg = {2, 2, 6, 1};
+    const Base_mesh b = make_base_mesh(make_section(make_rack_tooth(k.p), 1), o);
+    // c9, c20 start at their smallest neighbour (P5, Q11), c21 and c10 at Q12 / P6 (their ends
+    // and start): the segment there is the smallest of the curve.
+    for (auto [c, at_end] : {std::pair<int, bool>{9, false}, {20, false}, {21, true}, {10, false}}) {
+      const double small = segment(b, c, at_end), other = segment(b, c, !at_end);
+      CHECK(other >= small * (1 - 1e-12));
+    }
+    const Shape_floor f = check_shape_floor(b.mesh);
+    CHECK(f.below == 0);
+    CHECK(f.edge_ratio > 0.05);
+  }
+}
+
+// Gears found by the sweep (seed 1, designs 1279, 1364): a narrow top land gave its first
+// segments a thousandth of a millimetre, and the profile's progression from there to the
+// fillet's segment took 328 segments at nseg 4 (7292 elements per tooth).
+TEST_CASE("seeds: the automatic counts are bounded by the element size across their patches", "[seeds]") {
+  const Rack_gear_params narrow_land = rack(2.184, 21, 15.69, 27.66, 0.359, 0.139, 1.034, 1.408, 0.995, 0.0347);
+  const Rack_gear_params small_fillets = rack(1.049, 32, 24.72, 24.72, 0.062, 0.075, 1.207, 1.579, 0.464, 0.0088);
+  for (const Rack_gear_params& p : {narrow_land, small_fillets, gq_test::paper_gear(), gq_test::undercut_gear()})
+    for (int nseg : {1, 4, 6}) {
+      Seeding_options o;
+      o.nseg = nseg;
+      const Gear_model g = make_gear_model(make_section(make_rack_tooth(p), 1), o);
+      auto L = [&](int c) { return g.decomposition.curves[c].length(); };
+      // The cap of IV: 4 x the profile's length over the mean segment across patch A or B.
+      const double hA = (L(18) + L(4)) / (2 * g.seeds.n(18)), hB = (L(19) + L(5)) / (2 * g.seeds.n(19));
+      const double cap = std::max(std::ceil(o.max_aspect * L(3) / hA), std::ceil(o.max_aspect * L(6) / hB));
+      CHECK(g.seeds.n(3) <= cap);
+      const double hC = (L(2) + L(16)) / (2 * nseg);
+      CHECK(g.seeds.n(18) <= std::ceil(o.max_aspect * L(18) / hC));
+    }
+  // The paper's tooth is far below the caps: its counts are the scheme's own (README).
+  Seeding_options o;
+  o.nseg = 2;
+  const Gear_model paper = make_gear_model(make_section(make_rack_tooth(gq_test::paper_gear()), 1), o);
+  CHECK(paper.seeds.n(3) == 13);
+  CHECK(paper.seeds.n(18) == 2);
+  o.max_aspect = 0.5;
+  CHECK_THROWS_WITH(make_gear_model(make_section(make_rack_tooth(gq_test::paper_gear()), 1), o), Catch::Contains("max_aspect"));
+}
+
+TEST_CASE("mesh checks: the shape floor finds slivers and flat corners and names where", "[seeds]") {
+  auto mesh_of = [](const std::vector<std::array<Vec2, 4>>& quads) {
+    Mesh m;
+    for (const auto& q : quads) {
+      std::vector<Vertex_index> v;
+      for (const Vec2& p : q) v.push_back(m.add_vertex(Point_3(p.x, p.y, 0)));
+      m.add_face(v);
+    }
+    return m;
+  };
+  const Mesh square = mesh_of({{Vec2{0, 0}, Vec2{1, 0}, Vec2{1, 1}, Vec2{0, 1}}});
+  const Shape_floor ok = check_shape_floor(square);
+  CHECK(ok.below == 0);
+  CHECK(ok.problem.empty());
+  CHECK_THAT(ok.scaled_jacobian, WithinAbs(1.0, 1e-12));
+  // A sliver: right angles, edges 1 and 1e-5.
+  const Mesh sliver = mesh_of({{Vec2{0, 0}, Vec2{1, 0}, Vec2{1, 1e-5}, Vec2{0, 1e-5}}, {Vec2{2, 0}, Vec2{3, 0}, Vec2{3, 1}, Vec2{2, 1}}});
+  const Shape_floor s = check_shape_floor(sliver);
+  CHECK(s.below == 1);
+  CHECK_THAT(s.edge_ratio, WithinAbs(1e-5, 1e-12));
+  CHECK(s.problem.find("1 element is below the shape floor") != std::string::npos);
+  CHECK(s.problem.find("near (0.5, 5e-06)") != std::string::npos);
+  // A parallelogram with a 2 degree corner: scaled Jacobian sin 2 deg = 0.035 < 0.05.
+  const double a = 2 * pi / 180;
+  const Mesh flat = mesh_of({{Vec2{0, 0}, Vec2{1, 0}, Vec2{1 + std::cos(a), std::sin(a)}, Vec2{std::cos(a), std::sin(a)}}});
+  const Shape_floor fl = check_shape_floor(flat);
+  CHECK(fl.below == 1);
+  CHECK_THAT(fl.scaled_jacobian, WithinAbs(std::sin(a), 1e-12));
+  CHECK(check_shape_floor(flat, 0.03).below == 0);
 }
