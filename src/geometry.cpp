@@ -105,6 +105,26 @@ double generating_centre_x(const Rack_gear_params& P, double alpha, double rho) 
   return pi * m / 4.0 - P.thinning / 2.0 + (hf - rho) * std::tan(alpha) + rho / std::cos(alpha);
 }
 
+// The fillet's pieces, then the root-circle arc to the rim side where the trochoid ends before it.
+Curve with_root_arc(std::vector<Curve> pieces, const Generating_circle& g, double rf, double rp, double side_beta) {
+  const double root_beta = g.cx / rp;
+  if (side_beta - root_beta > 1e-14 * side_beta) pieces.push_back(Curve::arc_y({0, 0}, rf, root_beta, side_beta));
+  return Curve::join(pieces);
+}
+
+// Rack normal angle in (alpha, pi/2) where the trochoid crosses the base circle, or alpha when
+// its start (the image of the flank's lowest straight point) is not outside the base circle.
+double base_circle_crossing(const Generating_circle& g, double rb) {
+  auto radius = [&](double t) { Vec2 p, dp; fillet_eval(g, t, p, dp); return norm(p); };
+  double lo = g.alpha, hi = pi / 2;
+  if (!(radius(lo) > rb && radius(hi) < rb)) return g.alpha;
+  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (radius(mid) > rb ? lo : hi) = mid;
+  }
+  return hi; // the first angle at or inside the base circle
+}
+
 Flank_geometry make_flank(const Rack_gear_params& P, Flank side, double side_beta) {
   const char* name = side == left_flank ? "left" : "right";
   const Flank_params& F = P.flank[side];
@@ -155,9 +175,6 @@ Flank_geometry make_flank(const Rack_gear_params& P, Flank side, double side_bet
       inv[j] = from_polar_y(r, involute_beta(beta0, out.rb, r));
     }
     const auto hit = detail::first_crossing(fil, inv);
-    if (hit.first < 0)
-      throw Error(std::string("undercut on the ") + name + " flank, but the fillet does not meet the involute below the tip; "
-                  "increase profile_shift or teeth");
     // g(theta) > 0 while the fillet point lies outside the involute (towards the space).
     auto side_fn = [&](double t) {
       Vec2 p, dp; fillet_eval(g, t, p, dp);
@@ -165,8 +182,37 @@ Flank_geometry make_flank(const Rack_gear_params& P, Flank side, double side_bet
       if (r <= out.rb) return -1.0;
       return polar_y(p) - involute_beta(beta0, out.rb, r);
     };
-    double lo = th[std::max(0, hit.first - 1)], hi = th[std::min(n, hit.first + 2)];
-    if (!(side_fn(lo) > 0.0 && side_fn(hi) <= 0.0)) { lo = alpha; hi = th[std::min(n, hit.first + 2)]; }
+    double lo = alpha, hi = alpha;
+    if (hit.first < 0) {
+      // Slight undercut: the rack's straight flank reaches just below the interference point and
+      // the trochoid passes the base circle within micrometres of the involute's start, so the
+      // polylines miss the crossing (54 of 4216 runs of the robustness sweep were refused so).
+      // Inside the involute at the base circle: the crossing lies between alpha and there.
+      // Outside (the trochoid never crosses the involute): the involute starts at the base
+      // circle and the fillet runs from there along it to the trochoid (a bridge of
+      // micrometres: what the flank's end cuts), then down the trochoid.
+      const double theta_b = base_circle_crossing(g, out.rb);
+      Vec2 pb, dpb;
+      fillet_eval(g, theta_b, pb, dpb);
+      const double beta_b = involute_beta(beta0, out.rb, out.rb);
+      if (!(theta_b > alpha) || !(side_fn(alpha) > 0.0))
+        throw Error(std::string("undercut on the ") + name + " flank, but the fillet does not meet the involute below the tip; "
+                    "increase profile_shift or teeth");
+      if (polar_y(pb) >= beta_b) {
+        out.form_radius = out.rb;
+        g.theta_start = theta_b;
+        out.profile = Curve::involute_y(out.rb, beta0, ra, out.rb, false);
+        const Curve bridge = Curve::arc_y({0, 0}, out.rb, beta_b, polar_y(pb));
+        out.tip_beta = involute_beta(beta0, out.rb, ra);
+        out.fillet = with_root_arc({bridge, Curve::numeric(eval, theta_b, pi / 2)}, g, rf, rp, side_beta);
+        return out;
+      }
+      hi = theta_b;
+    } else {
+      lo = th[std::max(0, hit.first - 1)];
+      hi = th[std::min(n, hit.first + 2)];
+      if (!(side_fn(lo) > 0.0 && side_fn(hi) <= 0.0)) lo = alpha;
+    }
     for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
       const double mid = 0.5 * (lo + hi);
       (side_fn(mid) > 0.0 ? lo : hi) = mid;
@@ -184,12 +230,7 @@ Flank_geometry make_flank(const Rack_gear_params& P, Flank side, double side_bet
   // Without undercut the fillet ends exactly on the involute: take its radius for the
   // profile's end, so that both curves share P3/P4.
   out.profile = Curve::involute_y(out.rb, beta0, ra, std::max(out.form_radius, out.rb), false);
-  const Curve troch = Curve::numeric(eval, theta_start, pi / 2);
-  const double root_beta = g.cx / rp;
-  if (side_beta - root_beta > 1e-14 * side_beta)
-    out.fillet = Curve::join({troch, Curve::arc_y({0, 0}, rf, root_beta, side_beta)});
-  else
-    out.fillet = Curve::join({troch});
+  out.fillet = with_root_arc({Curve::numeric(eval, theta_start, pi / 2)}, g, rf, rp, side_beta);
   return out;
 }
 

@@ -374,3 +374,24 @@ TEST_CASE("geometry: the default rim of a small pinion, and the messages when no
   p.rim_inner_radius = 27.3;
   CHECK_THROWS_WITH(make_rack_tooth(p), Catch::Contains("lower rim_inner_radius to at most 26.5 mm"));
 }
+
+// The robustness sweep (seed 2, design 61): a slightly undercut flank (the rack's straight flank
+// just below the interference point) crosses the involute within a micrometre of the base circle,
+// between the polylines' first samples; it was refused with "the fillet does not meet the involute".
+TEST_CASE("geometry: a slightly undercut flank meets its involute just above the base circle", "[geometry]") {
+  Rack_gear_params p;
+  p.module = 6.592;
+  p.teeth = 29;
+  p.flank[0] = p.flank[1] = {17.77, 0.088};
+  p.addendum_coef = 1.179;
+  p.dedendum_coef = 1.365;
+  p.profile_shift = -0.059;
+  const Tooth t = make_rack_tooth(p);
+  for (int f = 0; f < 2; ++f) {
+    CHECK(t.undercut[f]);
+    CHECK(t.form_radius[f] >= t.base_radius[f]);
+    CHECK(t.form_radius[f] - t.base_radius[f] < 1e-2);
+  }
+  CHECK(norm(t.curve(Boundary_curve::right_profile).end() - t.curve(Boundary_curve::right_fillet).start()) < 1e-9);
+  CHECK(check_tooth_simple(t).empty());
+}
