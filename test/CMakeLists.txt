@@ -60,7 +60,7 @@ if(GEARQUAD_BUILD_TOOLS AND Python3_Interpreter_FOUND)
 endif()
 
 # The random-design robustness sweep (scripts/robustness_sweep.py, issue 15; the long run is the
-# script's): a fixed-seed sample of 200 designs through `gearquad mesh` (refined, smoothed) and a
+# script's): a fixed-seed sample of 300 designs through `gearquad mesh` (refined, smoothed) and a
 # share through `gearquad model`, every outcome valid or a confirmed error of a named kind. The
 # refinement's inverted or below-floor elements are another stage's open defect: the sample lets those kinds
 # pass (the run lists it) and test/robustness/known/ keeps its reproducers outside ctest.
