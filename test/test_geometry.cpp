@@ -351,3 +351,47 @@ TEST_CASE("geometry: an asymmetric rack is rejected only when its tip land is tr
     CHECK_NOTHROW(make_rack_tooth(p));
   }
 }
+
+// The robustness sweep (issue 15): 110 runs failed because the default rim radius (root radius
+// minus tooth height) came out <= 0 on small pinions, with a message to lower rim_inner_radius.
+TEST_CASE("geometry: the default rim of a small pinion, and the messages when no rim fits", "[geometry]") {
+  auto p = gq_test::paper_gear();
+  p.teeth = 6;
+  p.profile_shift = 0.2; // root radius 3.9 mm, below the tooth height 4.5 mm
+  const Tooth t = make_rack_tooth(p);
+  CHECK_THAT(t.root_radius, WithinAbs(3.9, 1e-12));
+  CHECK_THAT(t.rim_radius, WithinAbs(0.25 * 3.9, 1e-12)); // a quarter of the root radius
+  // Where the tooth-height rim is deeper than a quarter, it stays as it was.
+  CHECK_THAT(make_rack_tooth(gq_test::paper_gear()).rim_radius, WithinAbs(23.0, 1e-12));
+  // A root circle too small for any rim: raise the shift or the teeth, not "lower rim_inner_radius".
+  p.teeth = 5;
+  p.profile_shift = -0.6; // root radius 1.3 mm, three quarters of it 0.975 < 1 mm = 0.5 m
+  CHECK_THROWS_WITH(make_rack_tooth(p), Catch::Contains("the default rim is 0.975 mm thick") &&
+                                            Catch::Contains("root circle is too small for a rim") &&
+                                            !Catch::Contains("lower rim_inner_radius"));
+  // An explicit rim that is too deep: the message says how far to lower it.
+  p = gq_test::paper_gear();
+  p.rim_inner_radius = 27.3;
+  CHECK_THROWS_WITH(make_rack_tooth(p), Catch::Contains("lower rim_inner_radius to at most 26.5 mm"));
+}
+
+// The robustness sweep (seed 2, design 61): a slightly undercut flank (the rack's straight flank
+// just below the interference point) crosses the involute within a micrometre of the base circle,
+// between the polylines' first samples; it was refused with "the fillet does not meet the involute".
+TEST_CASE("geometry: a slightly undercut flank meets its involute just above the base circle", "[geometry]") {
+  Rack_gear_params p;
+  p.module = 6.592;
+  p.teeth = 29;
+  p.flank[0] = p.flank[1] = {17.77, 0.088};
+  p.addendum_coef = 1.179;
+  p.dedendum_coef = 1.365;
+  p.profile_shift = -0.059;
+  const Tooth t = make_rack_tooth(p);
+  for (int f = 0; f < 2; ++f) {
+    CHECK(t.undercut[f]);
+    CHECK(t.form_radius[f] >= t.base_radius[f]);
+    CHECK(t.form_radius[f] - t.base_radius[f] < 1e-2);
+  }
+  CHECK(norm(t.curve(Boundary_curve::right_profile).end() - t.curve(Boundary_curve::right_fillet).start()) < 1e-9);
+  CHECK(check_tooth_simple(t).empty());
+}
