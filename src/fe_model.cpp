@@ -75,6 +75,12 @@ Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result&
     if (v.inverted > 0 || !v.conformal)
       throw Error("the mesh of " + which + " is invalid (" + std::to_string(v.inverted) + " inverted elements" +
                   (v.conformal ? "" : ", not conformal") + "): " + v.problem + "; fix the mesh before modelling");
+    // The floor `gearquad mesh` holds at exit 0 holds for the model's meshes too: an element
+    // with almost no area is no element to solve on.
+    const Shape_floor shape = check_shape_floor(g->mesh);
+    if (shape.below)
+      throw Error("the mesh of " + which + ": " + shape.problem +
+                  "; try another mesh.nseg, leave out mesh.counts_per_nseg, or a coarser contact refinement");
   }
   Fe_model m;
   m.options = o;

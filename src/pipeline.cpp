@@ -1,4 +1,5 @@
 #include "gearquad/pipeline.h"
+#include "gearquad/mesh_checks.h"
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
 #include "gearquad/hertz.h"
@@ -247,6 +248,17 @@ Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_pro
   std::array<std::vector<Refinement_area>, 2> contact_areas;
   for (int g = 0; g < 2; ++g) {
     Mesh_run run = run_mesh(mj[g], teeth[g], std::move(base[g]), contact, ro[g]);
+    // The shape floor of `gearquad mesh`, with the stage that broke it.
+    if (o.method == "proposed") {
+      const Shape_floor shape = check_shape_floor(run.mesh());
+      if (shape.below) {
+        const bool base_ok = run.refined && check_shape_floor(run.base.mesh).below == 0;
+        throw Error("gear " + std::to_string(g + 1) + " of the model: " + shape.problem + "; " +
+                    (base_ok ? "the base mesh is above the floor and the refinement or smoothing made it "
+                               "(a smaller [model] contact_elements, or --no-smooth, may mesh it)"
+                             : "the base mesh's counts make it: try another mesh.nseg, leave out mesh.counts_per_nseg, or give mesh.divisions"));
+      }
+    }
     for (const Refinement_area& a : run.areas)
       if (a.name.rfind("model_contact", 0) == 0) contact_areas[g].push_back(a);
     gears[g].section = run.base.section;

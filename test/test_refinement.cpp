@@ -251,7 +251,11 @@ TEST_CASE("auto areas: Table 3 rows at Q, T and C for every tooth in contact", "
 // the refinement inverted: the patch map's centre of a template on a strongly skewed element
 // left a template-1 piece non-convex (no smoothing involved).
 TEST_CASE("refinement: template centres keep every piece valid on the undercut reproducers", "[refinement]") {
-  for (const char* name : {"refine_inverts_1.toml", "refine_inverts_2.toml", "refine_inverts_3.toml"}) {
+  // refine_inverts_2 no longer needs the repair since the seeding divides a too short IIb curve
+  // uniformly (its base mesh changed); it stays as a validity case.
+  const std::pair<const char*, bool> cases[] = {
+      {"refine_inverts_1.toml", true}, {"refine_inverts_2.toml", false}, {"refine_inverts_3.toml", true}};
+  for (const auto& [name, needs_repair] : cases) {
     INFO(name);
     const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/quality/" + name);
     Run_options o;
@@ -259,7 +263,7 @@ TEST_CASE("refinement: template centres keep every piece valid on the undercut r
     const Mesh_run run = run_mesh(job, o);
     REQUIRE(run.refined);
     CHECK(check_mesh(run.base.mesh).inverted == 0);
-    CHECK(run.refined->report.template_centres_moved > 0); // the repair was needed
+    if (needs_repair) CHECK(run.refined->report.template_centres_moved > 0); // the repair was needed
     const Validity v = check_mesh(run.refined->mesh);
     INFO(v.problem);
     CHECK(v.inverted == 0);
