@@ -71,9 +71,10 @@ def boundary_loop(csv_path):
     return loop
 
 
-def write_geo(loop, size, path):
-    """A .geo of the loop (one spline per curve) with gmsh's full-quad settings."""
-    out = ["// the gearquad section, for gmsh's full-quad mesher", "SetFactory(\"Built-in\");"]
+def loop_geo(loop, size):
+    """The .geo lines of the loop: one spline per curve, shared end points once, the closing
+    point the first; then its curve loop and plane surface."""
+    out = []
     pid = 0
     first = None
     spl = []
@@ -98,6 +99,13 @@ def write_geo(loop, size, path):
         out.append("Spline(%d) = {%s};" % (i + 1, ", ".join(map(str, ids))))
     out.append("Curve Loop(1) = {%s};" % ", ".join(str(i + 1) for i in range(len(spl))))
     out.append("Plane Surface(1) = {1};")
+    return out
+
+
+def write_geo(loop, size, path):
+    """A .geo of the loop (one spline per curve) with gmsh's full-quad settings."""
+    out = ["// the gearquad section, for gmsh's full-quad mesher", "SetFactory(\"Built-in\");"]
+    out += loop_geo(loop, size)
     # Mesh.Algorithm = 8 (Frontal-Delaunay for quads) crashes (SIGSEGV) in Debian 12's gmsh 4.8.4
     # on this section with subdivision on; 6 (Frontal-Delaunay) then recombination and one
     # subdivision gives all quads.

@@ -160,28 +160,9 @@ def worst_panel(quads, x0, label):
 
 
 def gmsh_geo(loop, size, settings, path):
-    out = ['SetFactory("Built-in");']
-    pid, first, prev_last, spl = 0, None, None, []
-    for ci, pts in enumerate(loop):
-        ids = []
-        for j, (x, y) in enumerate(pts):
-            if j == 0 and prev_last is not None:
-                ids.append(prev_last)
-                continue
-            if ci == len(loop) - 1 and j == len(pts) - 1:
-                ids.append(first)
-                continue
-            pid += 1
-            out.append("Point(%d) = {%r, %r, 0, %r};" % (pid, x, y, size))
-            ids.append(pid)
-            if first is None:
-                first = pid
-        prev_last = ids[-1]
-        spl.append(ids)
-    for i, ids in enumerate(spl):
-        out.append("Spline(%d) = {%s};" % (i + 1, ", ".join(map(str, ids))))
-    out.append("Curve Loop(1) = {%s};" % ", ".join(str(i + 1) for i in range(len(spl))))
-    out.append("Plane Surface(1) = {1};")
+    sys.path.insert(0, HERE)
+    from cli_speed import loop_geo
+    out = ['SetFactory("Built-in");'] + loop_geo(loop, size)
     out += ["%s = %r;" % kv for kv in settings.items()]
     out += ["Mesh.MeshSizeMin = %r;" % size, "Mesh.MeshSizeMax = %r;" % size, "General.NumThreads = 1;"]
     open(path, "w").write("\n".join(out) + "\n")

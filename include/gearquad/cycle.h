@@ -73,6 +73,9 @@ Cycle_setup plan_cycle(const Job& job, const Cycle_options& options);
 /// the automatic contact refinement (options.automatic_contact).
 Job position_job(const Job& job, const Cycle_setup& setup, std::size_t i, const Cycle_options& options);
 
+/// The model options a position's job asks for ([model] penalty, friction, overlap, contact_elements).
+Model_options position_model_options(const Job& position_job);
+
 /// One tooth pair in contact at one position.
 struct Cycle_pair {
   int tooth1 = 0, tooth2 = 0;

@@ -118,6 +118,15 @@ Cycle_setup plan_cycle(const Job& job, const Cycle_options& o) {
   return s;
 }
 
+Model_options position_model_options(const Job& pj) {
+  Model_options mo;
+  mo.penalty = pj.model.penalty;
+  mo.friction = pj.model.friction;
+  mo.overlap = pj.model.overlap;
+  mo.contact_elements = pj.model.contact_elements;
+  return mo;
+}
+
 Job position_job(const Job& job, const Cycle_setup& s, std::size_t i, const Cycle_options& o) {
   Job j = job;
   j.refinement.at_pitch_point = false;

@@ -30,11 +30,7 @@ Cycle_setup write_cycle_plan(const Job& job, const Cycle_options& o, const std::
   const std::string env = "OMP_NUM_THREADS=" + std::to_string(o.ccx.threads) + " CCX_NPROC_EQUATION_SOLVER=" + std::to_string(o.ccx.threads);
   for (std::size_t i = 0; i < s.rotations.size(); ++i) {
     const Job pj = position_job(job, s, i, o);
-    Model_options mo;
-    mo.penalty = pj.model.penalty;
-    mo.friction = pj.model.friction;
-    mo.overlap = pj.model.overlap;
-    mo.contact_elements = pj.model.contact_elements;
+    const Model_options mo = position_model_options(pj);
     const std::string pd = abs + "/" + cycle_position_dir(i);
     std::filesystem::create_directories(pd, ec);
     if (ec) throw Error("cannot create '" + pd + "': " + ec.message());

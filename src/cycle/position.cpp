@@ -143,11 +143,7 @@ Cycle_position run_cycle_position(const Job& job, const Cycle_setup& s, std::siz
   P.rotation1 = s.rotations.at(i);
   P.roll_deg = s.roll_deg.at(i);
   const Job pj = position_job(job, s, i, o);
-  Model_options mo;
-  mo.penalty = pj.model.penalty;
-  mo.friction = pj.model.friction;
-  mo.overlap = pj.model.overlap;
-  mo.contact_elements = pj.model.contact_elements;
+  const Model_options mo = position_model_options(pj);
   auto t = Clock::now();
   const Fe_model fm = make_pair_model(pj, mo);
   const std::string hash = deck_hash(write_inp(fm, Dialect::calculix));
