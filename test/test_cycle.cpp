@@ -109,13 +109,12 @@ TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2
   for (const Cycle_position& p : par.positions) {
     INFO("position " << p.index << ": " << p.error);
     REQUIRE(p.ok);
-    // The pairs carry the torque: sum F_i lever1_i / T = 1 within 8 %. The integral of CalculiX's
-    // nodal pressure reads high: 1.5-3 % at the default 12 elements across the contact (the long
-    // cycle), 5-7 % at this test's 6 in double contact; a missing or doubled pair is far outside.
+    // The pairs carry the torque: sum F_i lever1_i / T = 1 within 1 % (CalculiX's own contact
+    // forces: the long cycle holds 0.14 %; the nodal pressure integral read 5-7 % high here).
     double shares = 0, torque_shares = 0;
     for (const Cycle_pair& q : p.pairs) { shares += q.share; torque_shares += q.torque_share; }
     CHECK(shares == Approx(1.0).epsilon(1e-12));
-    CHECK(std::abs(torque_shares - 1.0) < 0.08);
+    CHECK(std::abs(torque_shares - 1.0) < 0.01);
     // Gear 2's rim reaction balances the torque the contacts transmit.
     CHECK(std::abs(p.torque_balance_error) < 0.005);
     CHECK(p.te_loaded_um > 0);
@@ -125,7 +124,7 @@ TEST_CASE("cycle: short cycle, load shares add up to 1, torque balance, --jobs 2
   // Double, single, double contact: shares about 0.5 / 1 / 0.5.
   CHECK(par.positions[0].pairs.size() == 2);
   REQUIRE(par.positions[1].pairs.size() == 1);
-  CHECK(par.positions[1].pairs[0].torque_share == Approx(1.0).margin(0.08));
+  CHECK(par.positions[1].pairs[0].torque_share == Approx(1.0).margin(0.01));
   CHECK(par.positions[2].pairs.size() == 2);
   for (std::size_t i : {0, 2})
     for (const Cycle_pair& q : par.positions[i].pairs) {
