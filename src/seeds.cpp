@@ -152,6 +152,21 @@ double progression_count(double n, const char* what) {
   return std::max(1.0, std::round(n));
 }
 
+// IV's count for patch A (profile c3, top land c4, base c18) or B (c6, c5, c19). The profile's
+// progression alone (from the top land's segment at the tip to the fillet's at the base) counts
+// the rows that keep the elements beside the profile square; the patch's other side, the axis
+// c15, runs from the top land's segment at Q9 to the base's at Q10, which are several times
+// larger where the patch is graded across (a small fillet beside a long axis segment c16): the
+// profile's count alone then gives a band of flat elements along the axis (data/asymmetric.toml:
+// 35 rows against 7 wanted there, f_O 17 in the base mesh). The geometric mean of the two counts
+// makes the worst aspect ratio on either side the same, and the smallest that one count can give.
+double profile_and_axis_count(const Scheme& S, int profile, int land, int base, double a, double b) {
+  const double n_profile = gp_count(S.L[profile], a, b);
+  const double n_axis = gp_count(S.L[15], S.elem(land, 9), S.elem(base, 10));
+  if (!(n_profile > 0 && n_axis > 0)) return n_profile; // degenerate curves: refused by the caller
+  return std::sqrt(n_profile * n_axis);
+}
+
 } // namespace
 
 double base_elements_per_tooth(const Seeds& s) {
@@ -253,8 +268,20 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   const double a19 = S.elem(16, 10), b19 = S.elem(7, 4);
   // Patches C and D: c18 and c19 against c2, c16 and c7 (nseg segments each) across them.
   const double hC = (S.L[2] + S.L[16]) / (2 * D), hD = (S.L[7] + S.L[16]) / (2 * D);
-  const double n2c = aspect_capped(gp_count(S.L[18], a18, b18), S.L[18], hC, o.max_aspect);
-  const double n3c = aspect_capped(gp_count(S.L[19], a19, b19), S.L[19], hD, o.max_aspect);
+  // Patches C and E both take n_II across (c18, c20 and c9), D and F n_III (c19, c21, c10): the
+  // count is the mean of the three progressions, each from the fillet's segment at one end to the
+  // segment of the axis or rim side curve at the other. c18's alone (§3.3) leaves c20 and c9, which
+  // are longer on most teeth, two steps from a fillet segment to one five times larger (the
+  // cycloidal tooth: base f_O 14 in patch E). On the random sample this lowers the 99th percentile
+  // of f_O max from 49 to 35 (README, "Mesh quality").
+  const double n2c = aspect_capped(
+      (gp_count(S.L[18], a18, b18) + gp_count(S.L[20], S.elem(2, 11), 0.5 * (S.elem(16, 13) + S.elem(22, 13))) +
+       gp_count(S.L[9], S.elem(1, 5), S.elem(22, 14))) / 3.0,
+      S.L[18], hC, o.max_aspect);
+  const double n3c = aspect_capped(
+      (gp_count(S.L[19], a19, b19) + gp_count(S.L[21], 0.5 * (S.elem(16, 13) + S.elem(23, 13)), S.elem(7, 12)) +
+       gp_count(S.L[10], S.elem(8, 6), S.elem(23, 15))) / 3.0,
+      S.L[19], hD, o.max_aspect);
   const double dII = given.II > 0 ? given.II * D : progression_count(n2c, "IIa (c18)");
   const double dIII = given.III > 0 ? given.III * D : progression_count(n3c, "IIIa (c19)");
   const std::string so_far = "nseg = " + std::to_string(nseg) + " and the counts of operations II and III";
@@ -288,8 +315,8 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   const double a6 = S.elem(5, 2), b6 = S.elem(7, 4);
   // Patches A and B: the profiles against c18/c4 and c19/c5 across them.
   const double hA = (S.L[18] + S.L[4]) / (2 * nII), hB = (S.L[19] + S.L[5]) / (2 * nIII);
-  const double n3 = aspect_capped(gp_count(S.L[3], a3, b3), S.L[3], hA, o.max_aspect);
-  const double n6 = aspect_capped(gp_count(S.L[6], a6, b6), S.L[6], hB, o.max_aspect);
+  const double n3 = aspect_capped(profile_and_axis_count(S, 3, 4, 18, a3, b3), S.L[3], hA, o.max_aspect);
+  const double n6 = aspect_capped(profile_and_axis_count(S, 6, 5, 19, a6, b6), S.L[6], hB, o.max_aspect);
   const double dIV = given.IV > 0 ? given.IV * D : progression_count(0.5 * (n3 + n6), "IV (c3, c6)");
   check_tooth_size(elements_of(D, nII, nIII, dIV, given_or_1(given.V)), o, !(given.V > 0),
                    "nseg = " + std::to_string(nseg) + " and the counts of operations II, III and IV");
