@@ -40,13 +40,14 @@ TEST_CASE("pipeline: the paper's pair, refined at the pitch point (Table 3)", "[
   // The paper: 197 new elements and 250 new nodes from the templates (README explains ours).
   CHECK(r1.refined->report.new_elements_templates == 307);
   CHECK(r1.refined->report.new_nodes_templates == 239);
-  // Without the counts, the scheme's own reading of IIa-GP and IV-GP on this tooth.
+  // Without the counts, the scheme's own counts on this tooth (n_II 3, n_IV 9, n_V 2 since the
+  // counts keep patches C/E and A/B near square, README "Mesh quality"; 76 and 102 before).
   Job own = job;
   own.seeding.counts_per_nseg = {};
   one.refine = false;
   const Mesh_run r0 = run_mesh(own, one);
-  CHECK(r0.base.report.elements == 76);
-  CHECK(r0.base.report.nodes == 102);
+  CHECK(r0.base.report.elements == 86);
+  CHECK(r0.base.report.nodes == 110);
   CHECK_FALSE(r0.refined);
 }
 

@@ -3,6 +3,8 @@
 #include "gearquad/error.h"
 #include "gearquad/base_mesh.h"
 #include "gearquad/mesh_checks.h"
+#include "gearquad/pipeline.h"
+#include "gearquad/quality.h"
 #include "gearquad/seeds.h"
 
 #include <cmath>
@@ -53,8 +55,10 @@ TEST_CASE("seeds: the automatic scheme takes given counts and keeps its progress
   Seeding_options o;
   o.nseg = 2;
   const Seeds own = seed_curves(d, o, true);
-  CHECK(own.n(18) == 2);
-  CHECK(own.n(3) == 13);
+  // The scheme's own counts (II from c18, c20 and c9, IV balanced between profile and axis;
+  // 2 and 13 with c18's and the profile's progressions alone).
+  CHECK(own.n(18) == 3);
+  CHECK(own.n(3) == 9);
   o.counts_per_nseg = {2, 2, 6, 1};
   const Seeds paper = seed_curves(d, o, true);
   CHECK(paper.n(18) == 4);
@@ -238,8 +242,8 @@ TEST_CASE("seeds: the automatic counts are bounded by the element size across th
   Seeding_options o;
   o.nseg = 2;
   const Gear_model paper = make_gear_model(make_section(make_rack_tooth(gq_test::paper_gear()), 1), o);
-  CHECK(paper.seeds.n(3) == 13);
-  CHECK(paper.seeds.n(18) == 2);
+  CHECK(paper.seeds.n(3) == 9);
+  CHECK(paper.seeds.n(18) == 3);
   o.max_aspect = 0.5;
   CHECK_THROWS_WITH(make_gear_model(make_section(make_rack_tooth(gq_test::paper_gear()), 1), o), Catch::Contains("max_aspect"));
 }
@@ -273,4 +277,30 @@ TEST_CASE("mesh checks: the shape floor finds slivers and flat corners and names
   CHECK(fl.below == 1);
   CHECK_THAT(fl.scaled_jacobian, WithinAbs(std::sin(a), 1e-12));
   CHECK(check_shape_floor(flat, 0.03).below == 0);
+}
+
+// Issue 11: the automatic counts (IV balanced between the profile's and the axis's
+// progressions, II/III from c18, c20 and c9) keep the base elements near square on teeth unlike
+// the paper's, so that the refined and smoothed mesh is too. Before (IV from the profile alone,
+// II from c18 alone; README "Mesh quality"): f_O max / avg 29.0 / 2.67, 18.9 / 2.57, 17.4 / 2.48,
+// 17.4 / 2.72; base f_O max 16.8, 12.9, 10.0, 16.1.
+TEST_CASE("seeds: the automatic counts keep asymmetric, shifted, high-addendum and CSV teeth near square", "[seeds]") {
+  struct Case { const char* job; double base_max, max, avg; };
+  const Case cases[] = {{"/asymmetric.toml", 8.0, 9.0, 0.95},
+                        {"/quality/shifted_pinion.toml", 6.0, 9.5, 0.85},
+                        {"/quality/high_addendum.toml", 3.0, 4.0, 0.6},
+                        {"/profiles/tip_relief.toml", 4.0, 6.5, 0.8}};
+  for (const Case& k : cases) {
+    INFO(k.job);
+    const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + k.job);
+    const Mesh_run run = run_mesh(job, Run_options{});
+    const Quality_summary base = summarize_quality(mesh_quads(run.base.mesh));
+    CHECK(base.oddy_max < k.base_max);
+    REQUIRE(run.refined);
+    CHECK(run.quality.inverted == 0);
+    CHECK(run.quality.triangles == 0);
+    CHECK(run.quality.oddy_max < k.max);
+    CHECK(run.quality.oddy_avg < k.avg);
+    CHECK(run.quality.scaled_jacobian_min > 0.45);
+  }
 }
