@@ -299,9 +299,16 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   const double qII = nII > 1 ? std::pow(b18 / a18, 1.0 / (nII - 1)) : 1.0;
   const double qIII = nIII > 1 ? std::pow(b19 / a19, 1.0 / (nIII - 1)) : 1.0;
   // IIb / IIIb: c9, c20 and c21, c10 from their smallest adjacent segment.
+  // With the scheme's own counts, c20 and c21 run from the fillet's segment to the mean of the
+  // segments at Q13 (c16, c22, c23): from the fillet's alone their progression overshoots
+  // there (shifted pinion: 4.2 mm against 2.8 at Q13; on the benchmark's 11 other teeth f_O max
+  // 8.8 -> 7.5). The given counts keep §3.3's IIb (the paper's meshes).
+  const double at_q13 = (S.elem(16, 13) + S.elem(22, 13) + S.elem(23, 13)) / 3.0;
   S.set_first_smallest(9, nII);
-  S.set_first_smallest(20, nII);
-  S.set_first_smallest(21, nIII);
+  if (given.II == 0) s.t[20] = gp_between(nII, 0.5 * (S.elem(1, 11) + S.elem(2, 11)), at_q13);
+  else S.set_first_smallest(20, nII);
+  if (given.III == 0) s.t[21] = gp_between(nIII, at_q13, 0.5 * (S.elem(7, 12) + S.elem(8, 12)));
+  else S.set_first_smallest(21, nIII);
   S.set_first_smallest(10, nIII);
   if (shared) { // R8: both rim sides take the finer of the two progressions
     const bool nine = s.t[9][1] <= s.t[10][1];

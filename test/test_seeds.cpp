@@ -280,16 +280,18 @@ TEST_CASE("mesh checks: the shape floor finds slivers and flat corners and names
 }
 
 // Issue 11: the automatic counts (IV balanced between the profile's and the axis's
-// progressions, II/III from c18, c20 and c9) keep the base elements near square on teeth unlike
+// progressions, II/III from c18, c20 and c9, c20/c21 graded to Q13's segments) keep the base elements near square on teeth unlike
 // the paper's, so that the refined and smoothed mesh is too. Before (IV from the profile alone,
 // II from c18 alone; README "Mesh quality"): f_O max / avg 29.0 / 2.67, 18.9 / 2.57, 17.4 / 2.48,
 // 17.4 / 2.72; base f_O max 16.8, 12.9, 10.0, 16.1.
 TEST_CASE("seeds: the automatic counts keep asymmetric, shifted, high-addendum and CSV teeth near square", "[seeds]") {
   struct Case { const char* job; double base_max, max, avg; };
-  const Case cases[] = {{"/asymmetric.toml", 8.0, 9.0, 0.95},
-                        {"/quality/shifted_pinion.toml", 6.0, 9.5, 0.85},
-                        {"/quality/high_addendum.toml", 3.0, 4.0, 0.6},
-                        {"/profiles/tip_relief.toml", 4.0, 6.5, 0.8}};
+  // Measured (base f_O max; refined f_O max, avg): 7.17; 7.17, 0.89 | 4.00; 6.34, 0.78 |
+  // 2.09; 3.06, 0.54 | 2.96; 5.22, 0.70.
+  const Case cases[] = {{"/asymmetric.toml", 7.5, 7.5, 0.95},
+                        {"/quality/shifted_pinion.toml", 4.5, 7.0, 0.85},
+                        {"/quality/high_addendum.toml", 2.5, 3.5, 0.6},
+                        {"/profiles/tip_relief.toml", 3.5, 6.0, 0.75}};
   for (const Case& k : cases) {
     INFO(k.job);
     const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + k.job);
