@@ -280,14 +280,14 @@ TEST_CASE("mesh checks: the shape floor finds slivers and flat corners and names
 }
 
 // Issue 11: the automatic counts (IV balanced between the profile's and the axis's
-// progressions, II/III from c18, c20 and c9, c20/c21 graded to Q13's segments) keep the base elements near square on teeth unlike
+// progressions, II/III from c18, c20 and c9, c20/c21 graded to Q13's segments, V graded) keep the base elements near square on teeth unlike
 // the paper's, so that the refined and smoothed mesh is too. Before (IV from the profile alone,
 // II from c18 alone; README "Mesh quality"): f_O max / avg 29.0 / 2.67, 18.9 / 2.57, 17.4 / 2.48,
 // 17.4 / 2.72; base f_O max 16.8, 12.9, 10.0, 16.1.
 TEST_CASE("seeds: the automatic counts keep asymmetric, shifted, high-addendum and CSV teeth near square", "[seeds]") {
   struct Case { const char* job; double base_max, max, avg; };
-  // Measured (base f_O max; refined f_O max, avg): 7.17; 7.17, 0.89 | 4.00; 6.34, 0.78 |
-  // 2.09; 3.06, 0.54 | 2.96; 5.22, 0.70.
+  // Measured (base f_O max; refined f_O max, avg): 7.17; 6.63, 0.89 | 4.00; 6.31, 0.78 |
+  // 2.09; 3.22, 0.54 | 2.96; 5.42, 0.70.
   const Case cases[] = {{"/asymmetric.toml", 7.5, 7.5, 0.95},
                         {"/quality/shifted_pinion.toml", 4.5, 7.0, 0.85},
                         {"/quality/high_addendum.toml", 2.5, 3.5, 0.6},
@@ -305,4 +305,24 @@ TEST_CASE("seeds: the automatic counts keep asymmetric, shifted, high-addendum a
     CHECK(run.quality.oddy_avg < k.avg);
     CHECK(run.quality.scaled_jacobian_min > 0.45);
   }
+}
+
+// A small pinion (random sample seed 1, design 203, gear 1: z 9): its rim patches G and H taper
+// from c22/c23 (1.36 mm segments) to c13/c14 (0.27 mm) at the rim. V-U's uniform rows left the
+// rim's elements long and thin (base f_O max 7.20, average 1.74); the scheme's own V grades them.
+TEST_CASE("seeds: the rim patches of a small pinion are graded towards the rim", "[seeds]") {
+  const Rack_gear_params p = rack(1.844, 9, 17.76, 17.76, 0.199, 0.163, 1.111, 1.393, 0.205, 0.0);
+  Seeding_options o;
+  o.nseg = 2;
+  const Base_mesh b = make_base_mesh(make_section(make_rack_tooth(p), 2), o);
+  // c11 runs Q14 -> P7 (down to the rim), c17 Q13 -> Q16.
+  for (int c : {11, 17}) CHECK(segment(b, c, true) < 0.5 * segment(b, c, false));
+  CHECK(b.seeds.t[11] == b.seeds.t[12]); // R8
+  const Quality_summary q = summarize_quality(mesh_quads(b.mesh));
+  CHECK(q.oddy_max < 6.5);
+  CHECK(q.oddy_avg < 1.3);
+  // With the paper's counts V stays uniform (§3.3's V-U).
+  o.counts_per_nseg = {2, 2, 6, 1};
+  const Base_mesh u = make_base_mesh(make_section(make_rack_tooth(p), 2), o);
+  CHECK_THAT(segment(u, 11, true) / segment(u, 11, false), WithinAbs(1.0, 1e-9));
 }
