@@ -167,6 +167,68 @@ double profile_and_axis_count(const Scheme& S, int profile, int land, int base, 
   return std::sqrt(n_profile * n_axis);
 }
 
+// The divisions as given (validated against R1-R8).
+Seeds explicit_seeds(const Seeding_options& o, bool shared) {
+  Seeds s;
+  std::array<int, 24> n{};
+  for (int c = 1; c <= 23; ++c) n[c] = o.divisions[c].n;
+  const std::string bad = check_requirements(n, shared);
+  if (!bad.empty()) throw Error("mesh divisions: " + bad);
+  for (int c = 1; c <= 23; ++c) {
+    const auto& cd = o.divisions[c];
+    if (cd.distribution == Distribution::geometric && !(std::isfinite(cd.ratio) && cd.ratio > 0))
+      throw Error("mesh divisions: n" + std::to_string(c) + " ratio = " + show(cd.ratio) +
+                  ": the last over the first segment size must be a positive number");
+  }
+  double e = 0;
+  for (const Patch& p : patches()) e += static_cast<double>(n[p.sides[0].curve]) * n[p.sides[1].curve];
+  check_tooth_size(e, o, false, "the divisions");
+  for (int c = 1; c <= 23; ++c) {
+    const auto& cd = o.divisions[c];
+    s.t[c] = cd.distribution == Distribution::uniform ? uniform(cd.n) : geometric_parameters(cd.n, cd.ratio);
+  }
+  if (shared && (s.t[9] != s.t[10] || s.t[11] != s.t[12]))
+    throw Error("mesh divisions: R8 needs the same distribution on c9 and c10 and on c11 and c12 "
+                "(neighbouring teeth share their rim sides)");
+  return s;
+}
+
+// Operation V (c11, c17, c12) after II-IV.
+void seed_rim_rows(Scheme& S, const Seeding_options& o, bool shared, int nII, int nIII, int nIV) {
+  Seeds& s = S.s;
+  const auto& given = o.counts_per_nseg;
+  const int nseg = o.nseg;
+  const double D = nseg;
+  // V: rim sides below Q14/Q15 and the axis below Q13 with one count. Patches G and H: c11, c17,
+  // c12 against c13/c22 and c14/c23 across them. A given count keeps §3.3's V-U (uniform rows).
+  // The scheme's own counts grade them (V-GP) from the
+  // segment across the patch at the top (c22/c23) to that at the rim (c13/c14): on small pinions
+  // G and H taper five to one towards the rim, and uniform rows leave the rim's elements long
+  // and thin (random sample: f_O max 99th percentile 35 -> 28, largest 48 -> 36).
+  const double hG = (S.L[13] + S.L[22]) / (2 * D), hH = (S.L[14] + S.L[23]) / (2 * D);
+  const bool graded = given.V == 0;
+  const double top11 = S.elem(22, 14), bot11 = S.elem(13, 7), top12 = S.elem(23, 15), bot12 = S.elem(14, 8);
+  const double top17 = 0.5 * (S.elem(22, 13) + S.elem(23, 13)), bot17 = 0.5 * (S.elem(13, 16) + S.elem(14, 16));
+  double dV = given.V * D;
+  if (graded) {
+    const double n11 = aspect_capped(gp_count(S.L[11], top11, bot11), S.L[11], hG, o.max_aspect);
+    const double n12 = aspect_capped(gp_count(S.L[12], top12, bot12), S.L[12], hH, o.max_aspect);
+    const double n17 = aspect_capped(gp_count(S.L[17], top17, bot17), S.L[17], 0.5 * (hG + hH), o.max_aspect);
+    dV = progression_count((n11 + n12 + n17) / 3.0, "V (c11, c17, c12)");
+  }
+  check_tooth_size(elements_of(D, nII, nIII, nIV, dV), o, false,
+                   "nseg = " + std::to_string(nseg) + " and the counts of operations II-V");
+  const int nV = static_cast<int>(dV);
+  if (graded) {
+    s.t[11] = gp_between(nV, top11, bot11);
+    s.t[12] = gp_between(nV, top12, bot12);
+    if (shared) s.t[11] = s.t[12] = gp_between(nV, 0.5 * (top11 + top12), 0.5 * (bot11 + bot12)); // R8
+    s.t[17] = gp_between(nV, top17, bot17);
+  } else {
+    for (int c : {11, 17, 12}) s.t[c] = uniform(nV);
+  }
+}
+
 } // namespace
 
 double base_elements_per_tooth(const Seeds& s) {
@@ -224,29 +286,7 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
     throw Error("mesh: max_aspect = " + show(o.max_aspect) + ": must be a finite number of at least 1");
   Scheme S(d);
   Seeds& s = S.s;
-  if (o.explicit_divisions) {
-    std::array<int, 24> n{};
-    for (int c = 1; c <= 23; ++c) n[c] = o.divisions[c].n;
-    const std::string bad = check_requirements(n, shared);
-    if (!bad.empty()) throw Error("mesh divisions: " + bad);
-    for (int c = 1; c <= 23; ++c) {
-      const auto& cd = o.divisions[c];
-      if (cd.distribution == Distribution::geometric && !(std::isfinite(cd.ratio) && cd.ratio > 0))
-        throw Error("mesh divisions: n" + std::to_string(c) + " ratio = " + show(cd.ratio) +
-                    ": the last over the first segment size must be a positive number");
-    }
-    double e = 0;
-    for (const Patch& p : patches()) e += static_cast<double>(n[p.sides[0].curve]) * n[p.sides[1].curve];
-    check_tooth_size(e, o, false, "the divisions");
-    for (int c = 1; c <= 23; ++c) {
-      const auto& cd = o.divisions[c];
-      s.t[c] = cd.distribution == Distribution::uniform ? uniform(cd.n) : geometric_parameters(cd.n, cd.ratio);
-    }
-    if (shared && (s.t[9] != s.t[10] || s.t[11] != s.t[12]))
-      throw Error("mesh divisions: R8 needs the same distribution on c9 and c10 and on c11 and c12 "
-                  "(neighbouring teeth share their rim sides)");
-    return s;
-  }
+  if (o.explicit_divisions) return explicit_seeds(o, shared);
   if (o.nseg < 1) throw Error("nseg = " + std::to_string(o.nseg) + ": use at least 1");
   const auto& given = o.counts_per_nseg;
   for (auto [name, k] : {std::pair<const char*, int>{"II", given.II}, {"III", given.III}, {"IV", given.IV}, {"V", given.V}})
@@ -331,34 +371,7 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   s.t[3] = gp_between(nIV, a3, b3);
   s.t[6] = gp_between(nIV, a6, b6);
   s.t[15] = gp_between(nIV, 0.5 * (S.elem(4, 9) + S.elem(5, 9)), S.elem(16, 10));
-  // V: rim sides below Q14/Q15 and the axis below Q13 with one count. Patches G and H: c11, c17,
-  // c12 against c13/c22 and c14/c23 across them. The given counts keep §3.3's V-U (uniform, the
-  // count from the mean adjacent segments). The scheme's own counts grade them (V-GP) from the
-  // segment across the patch at the top (c22/c23) to that at the rim (c13/c14): on small pinions
-  // G and H taper five to one towards the rim, and uniform rows leave the rim's elements long
-  // and thin (random sample: f_O max 99th percentile 35 -> 28, largest 48 -> 36).
-  const double hG = (S.L[13] + S.L[22]) / (2 * D), hH = (S.L[14] + S.L[23]) / (2 * D);
-  const bool graded = given.V == 0;
-  const double top11 = S.elem(22, 14), bot11 = S.elem(13, 7), top12 = S.elem(23, 15), bot12 = S.elem(14, 8);
-  const double top17 = 0.5 * (S.elem(22, 13) + S.elem(23, 13)), bot17 = 0.5 * (S.elem(13, 16) + S.elem(14, 16));
-  double dV = given.V * D;
-  if (graded) {
-    const double n11 = aspect_capped(gp_count(S.L[11], top11, bot11), S.L[11], hG, o.max_aspect);
-    const double n12 = aspect_capped(gp_count(S.L[12], top12, bot12), S.L[12], hH, o.max_aspect);
-    const double n17 = aspect_capped(gp_count(S.L[17], top17, bot17), S.L[17], 0.5 * (hG + hH), o.max_aspect);
-    dV = progression_count((n11 + n12 + n17) / 3.0, "V (c11, c17, c12)");
-  }
-  check_tooth_size(elements_of(D, nII, nIII, nIV, dV), o, false,
-                   "nseg = " + std::to_string(nseg) + " and the counts of operations II-V");
-  const int nV = static_cast<int>(dV);
-  if (graded) {
-    s.t[11] = gp_between(nV, top11, bot11);
-    s.t[12] = gp_between(nV, top12, bot12);
-    if (shared) s.t[11] = s.t[12] = gp_between(nV, 0.5 * (top11 + top12), 0.5 * (bot11 + bot12)); // R8
-    s.t[17] = gp_between(nV, top17, bot17);
-  } else {
-    for (int c : {11, 17, 12}) s.t[c] = uniform(nV);
-  }
+  seed_rim_rows(S, o, shared, nII, nIII, nIV);
 
   std::array<int, 24> n{};
   for (int c = 1; c <= 23; ++c) n[c] = s.n(c);
