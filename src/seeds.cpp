@@ -152,6 +152,83 @@ double progression_count(double n, const char* what) {
   return std::max(1.0, std::round(n));
 }
 
+// IV's count for patch A (profile c3, top land c4, base c18) or B (c6, c5, c19). The profile's
+// progression alone (from the top land's segment at the tip to the fillet's at the base) counts
+// the rows that keep the elements beside the profile square; the patch's other side, the axis
+// c15, runs from the top land's segment at Q9 to the base's at Q10, which are several times
+// larger where the patch is graded across (a small fillet beside a long axis segment c16): the
+// profile's count alone then gives a band of flat elements along the axis (data/asymmetric.toml:
+// 35 rows against 7 wanted there, f_O 17 in the base mesh). The geometric mean of the two counts
+// makes the worst aspect ratio on either side the same, and the smallest that one count can give.
+double profile_and_axis_count(const Scheme& S, int profile, int land, int base, double a, double b) {
+  const double n_profile = gp_count(S.L[profile], a, b);
+  const double n_axis = gp_count(S.L[15], S.elem(land, 9), S.elem(base, 10));
+  if (!(n_profile > 0 && n_axis > 0)) return n_profile; // degenerate curves: refused by the caller
+  return std::sqrt(n_profile * n_axis);
+}
+
+// The divisions as given (validated against R1-R8).
+Seeds explicit_seeds(const Seeding_options& o, bool shared) {
+  Seeds s;
+  std::array<int, 24> n{};
+  for (int c = 1; c <= 23; ++c) n[c] = o.divisions[c].n;
+  const std::string bad = check_requirements(n, shared);
+  if (!bad.empty()) throw Error("mesh divisions: " + bad);
+  for (int c = 1; c <= 23; ++c) {
+    const auto& cd = o.divisions[c];
+    if (cd.distribution == Distribution::geometric && !(std::isfinite(cd.ratio) && cd.ratio > 0))
+      throw Error("mesh divisions: n" + std::to_string(c) + " ratio = " + show(cd.ratio) +
+                  ": the last over the first segment size must be a positive number");
+  }
+  double e = 0;
+  for (const Patch& p : patches()) e += static_cast<double>(n[p.sides[0].curve]) * n[p.sides[1].curve];
+  check_tooth_size(e, o, false, "the divisions");
+  for (int c = 1; c <= 23; ++c) {
+    const auto& cd = o.divisions[c];
+    s.t[c] = cd.distribution == Distribution::uniform ? uniform(cd.n) : geometric_parameters(cd.n, cd.ratio);
+  }
+  if (shared && (s.t[9] != s.t[10] || s.t[11] != s.t[12]))
+    throw Error("mesh divisions: R8 needs the same distribution on c9 and c10 and on c11 and c12 "
+                "(neighbouring teeth share their rim sides)");
+  return s;
+}
+
+// Operation V (c11, c17, c12) after II-IV.
+void seed_rim_rows(Scheme& S, const Seeding_options& o, bool shared, int nII, int nIII, int nIV) {
+  Seeds& s = S.s;
+  const auto& given = o.counts_per_nseg;
+  const int nseg = o.nseg;
+  const double D = nseg;
+  // V: rim sides below Q14/Q15 and the axis below Q13 with one count. Patches G and H: c11, c17,
+  // c12 against c13/c22 and c14/c23 across them. A given count keeps §3.3's V-U (uniform rows).
+  // The scheme's own counts grade them (V-GP) from the
+  // segment across the patch at the top (c22/c23) to that at the rim (c13/c14): on small pinions
+  // G and H taper five to one towards the rim, and uniform rows leave the rim's elements long
+  // and thin (random sample: f_O max 99th percentile 35 -> 28, largest 48 -> 36).
+  const double hG = (S.L[13] + S.L[22]) / (2 * D), hH = (S.L[14] + S.L[23]) / (2 * D);
+  const bool graded = given.V == 0;
+  const double top11 = S.elem(22, 14), bot11 = S.elem(13, 7), top12 = S.elem(23, 15), bot12 = S.elem(14, 8);
+  const double top17 = 0.5 * (S.elem(22, 13) + S.elem(23, 13)), bot17 = 0.5 * (S.elem(13, 16) + S.elem(14, 16));
+  double dV = given.V * D;
+  if (graded) {
+    const double n11 = aspect_capped(gp_count(S.L[11], top11, bot11), S.L[11], hG, o.max_aspect);
+    const double n12 = aspect_capped(gp_count(S.L[12], top12, bot12), S.L[12], hH, o.max_aspect);
+    const double n17 = aspect_capped(gp_count(S.L[17], top17, bot17), S.L[17], 0.5 * (hG + hH), o.max_aspect);
+    dV = progression_count((n11 + n12 + n17) / 3.0, "V (c11, c17, c12)");
+  }
+  check_tooth_size(elements_of(D, nII, nIII, nIV, dV), o, false,
+                   "nseg = " + std::to_string(nseg) + " and the counts of operations II-V");
+  const int nV = static_cast<int>(dV);
+  if (graded) {
+    s.t[11] = gp_between(nV, top11, bot11);
+    s.t[12] = gp_between(nV, top12, bot12);
+    if (shared) s.t[11] = s.t[12] = gp_between(nV, 0.5 * (top11 + top12), 0.5 * (bot11 + bot12)); // R8
+    s.t[17] = gp_between(nV, top17, bot17);
+  } else {
+    for (int c : {11, 17, 12}) s.t[c] = uniform(nV);
+  }
+}
+
 } // namespace
 
 double base_elements_per_tooth(const Seeds& s) {
@@ -209,29 +286,7 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
     throw Error("mesh: max_aspect = " + show(o.max_aspect) + ": must be a finite number of at least 1");
   Scheme S(d);
   Seeds& s = S.s;
-  if (o.explicit_divisions) {
-    std::array<int, 24> n{};
-    for (int c = 1; c <= 23; ++c) n[c] = o.divisions[c].n;
-    const std::string bad = check_requirements(n, shared);
-    if (!bad.empty()) throw Error("mesh divisions: " + bad);
-    for (int c = 1; c <= 23; ++c) {
-      const auto& cd = o.divisions[c];
-      if (cd.distribution == Distribution::geometric && !(std::isfinite(cd.ratio) && cd.ratio > 0))
-        throw Error("mesh divisions: n" + std::to_string(c) + " ratio = " + show(cd.ratio) +
-                    ": the last over the first segment size must be a positive number");
-    }
-    double e = 0;
-    for (const Patch& p : patches()) e += static_cast<double>(n[p.sides[0].curve]) * n[p.sides[1].curve];
-    check_tooth_size(e, o, false, "the divisions");
-    for (int c = 1; c <= 23; ++c) {
-      const auto& cd = o.divisions[c];
-      s.t[c] = cd.distribution == Distribution::uniform ? uniform(cd.n) : geometric_parameters(cd.n, cd.ratio);
-    }
-    if (shared && (s.t[9] != s.t[10] || s.t[11] != s.t[12]))
-      throw Error("mesh divisions: R8 needs the same distribution on c9 and c10 and on c11 and c12 "
-                  "(neighbouring teeth share their rim sides)");
-    return s;
-  }
+  if (o.explicit_divisions) return explicit_seeds(o, shared);
   if (o.nseg < 1) throw Error("nseg = " + std::to_string(o.nseg) + ": use at least 1");
   const auto& given = o.counts_per_nseg;
   for (auto [name, k] : {std::pair<const char*, int>{"II", given.II}, {"III", given.III}, {"IV", given.IV}, {"V", given.V}})
@@ -253,8 +308,20 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   const double a19 = S.elem(16, 10), b19 = S.elem(7, 4);
   // Patches C and D: c18 and c19 against c2, c16 and c7 (nseg segments each) across them.
   const double hC = (S.L[2] + S.L[16]) / (2 * D), hD = (S.L[7] + S.L[16]) / (2 * D);
-  const double n2c = aspect_capped(gp_count(S.L[18], a18, b18), S.L[18], hC, o.max_aspect);
-  const double n3c = aspect_capped(gp_count(S.L[19], a19, b19), S.L[19], hD, o.max_aspect);
+  // Patches C and E both take n_II across (c18, c20 and c9), D and F n_III (c19, c21, c10): the
+  // count is the mean of the three progressions, each from the fillet's segment at one end to the
+  // segment of the axis or rim side curve at the other. c18's alone (§3.3) leaves c20 and c9, which
+  // are longer on most teeth, two steps from a fillet segment to one five times larger (the
+  // cycloidal tooth: base f_O 14 in patch E). On the random sample this lowers the 99th percentile
+  // of f_O max from 49 to 35 (README, "Mesh quality").
+  const double n2c = aspect_capped(
+      (gp_count(S.L[18], a18, b18) + gp_count(S.L[20], S.elem(2, 11), 0.5 * (S.elem(16, 13) + S.elem(22, 13))) +
+       gp_count(S.L[9], S.elem(1, 5), S.elem(22, 14))) / 3.0,
+      S.L[18], hC, o.max_aspect);
+  const double n3c = aspect_capped(
+      (gp_count(S.L[19], a19, b19) + gp_count(S.L[21], 0.5 * (S.elem(16, 13) + S.elem(23, 13)), S.elem(7, 12)) +
+       gp_count(S.L[10], S.elem(8, 6), S.elem(23, 15))) / 3.0,
+      S.L[19], hD, o.max_aspect);
   const double dII = given.II > 0 ? given.II * D : progression_count(n2c, "IIa (c18)");
   const double dIII = given.III > 0 ? given.III * D : progression_count(n3c, "IIIa (c19)");
   const std::string so_far = "nseg = " + std::to_string(nseg) + " and the counts of operations II and III";
@@ -272,9 +339,16 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   const double qII = nII > 1 ? std::pow(b18 / a18, 1.0 / (nII - 1)) : 1.0;
   const double qIII = nIII > 1 ? std::pow(b19 / a19, 1.0 / (nIII - 1)) : 1.0;
   // IIb / IIIb: c9, c20 and c21, c10 from their smallest adjacent segment.
+  // With the scheme's own counts, c20 and c21 run from the fillet's segment to the mean of the
+  // segments at Q13 (c16, c22, c23): from the fillet's alone their progression overshoots
+  // there (shifted pinion: 4.2 mm against 2.8 at Q13; on the benchmark's 11 other teeth f_O max
+  // 8.8 -> 7.5). The given counts keep §3.3's IIb (the paper's meshes).
+  const double at_q13 = (S.elem(16, 13) + S.elem(22, 13) + S.elem(23, 13)) / 3.0;
   S.set_first_smallest(9, nII);
-  S.set_first_smallest(20, nII);
-  S.set_first_smallest(21, nIII);
+  if (given.II == 0) s.t[20] = gp_between(nII, 0.5 * (S.elem(1, 11) + S.elem(2, 11)), at_q13);
+  else S.set_first_smallest(20, nII);
+  if (given.III == 0) s.t[21] = gp_between(nIII, at_q13, 0.5 * (S.elem(7, 12) + S.elem(8, 12)));
+  else S.set_first_smallest(21, nIII);
   S.set_first_smallest(10, nIII);
   if (shared) { // R8: both rim sides take the finer of the two progressions
     const bool nine = s.t[9][1] <= s.t[10][1];
@@ -288,8 +362,8 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   const double a6 = S.elem(5, 2), b6 = S.elem(7, 4);
   // Patches A and B: the profiles against c18/c4 and c19/c5 across them.
   const double hA = (S.L[18] + S.L[4]) / (2 * nII), hB = (S.L[19] + S.L[5]) / (2 * nIII);
-  const double n3 = aspect_capped(gp_count(S.L[3], a3, b3), S.L[3], hA, o.max_aspect);
-  const double n6 = aspect_capped(gp_count(S.L[6], a6, b6), S.L[6], hB, o.max_aspect);
+  const double n3 = aspect_capped(profile_and_axis_count(S, 3, 4, 18, a3, b3), S.L[3], hA, o.max_aspect);
+  const double n6 = aspect_capped(profile_and_axis_count(S, 6, 5, 19, a6, b6), S.L[6], hB, o.max_aspect);
   const double dIV = given.IV > 0 ? given.IV * D : progression_count(0.5 * (n3 + n6), "IV (c3, c6)");
   check_tooth_size(elements_of(D, nII, nIII, dIV, given_or_1(given.V)), o, !(given.V > 0),
                    "nseg = " + std::to_string(nseg) + " and the counts of operations II, III and IV");
@@ -297,18 +371,7 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   s.t[3] = gp_between(nIV, a3, b3);
   s.t[6] = gp_between(nIV, a6, b6);
   s.t[15] = gp_between(nIV, 0.5 * (S.elem(4, 9) + S.elem(5, 9)), S.elem(16, 10));
-  // V-U: rim sides below Q14/Q15 and the axis below Q13, uniformly with one count.
-  // Patches G and H: c11, c17, c12 against c13/c22 and c14/c23 across them.
-  const double hG = (S.L[13] + S.L[22]) / (2 * D), hH = (S.L[14] + S.L[23]) / (2 * D);
-  const double n11 = aspect_capped(S.L[11] / (0.5 * (S.elem(9, 14) + S.elem(13, 7))), S.L[11], hG, o.max_aspect);
-  const double n12 = aspect_capped(S.L[12] / (0.5 * (S.elem(10, 15) + S.elem(14, 8))), S.L[12], hH, o.max_aspect);
-  const double n17 = aspect_capped(S.L[17] / (0.5 * (S.elem(16, 13) + 0.5 * (S.elem(13, 16) + S.elem(14, 16)))), S.L[17],
-                                   0.5 * (hG + hH), o.max_aspect);
-  const double dV = given.V > 0 ? given.V * D : progression_count((n11 + n12 + n17) / 3.0, "V (c11, c17, c12)");
-  check_tooth_size(elements_of(D, nII, nIII, nIV, dV), o, false,
-                   "nseg = " + std::to_string(nseg) + " and the counts of operations II-V");
-  const int nV = static_cast<int>(dV);
-  for (int c : {11, 17, 12}) s.t[c] = uniform(nV);
+  seed_rim_rows(S, o, shared, nII, nIII, nIV);
 
   std::array<int, 24> n{};
   for (int c = 1; c <= 23; ++c) n[c] = s.n(c);
