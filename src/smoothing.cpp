@@ -30,11 +30,38 @@ struct Local {
   }
 };
 
-// The faces around one node while it is being moved: the other corners do not move, so their
-// points and the corner opposite the node (whose f_O does not involve it) are taken once. Every
-// value is computed by the same expressions, in the same order, as face by face from the mesh.
+// Oddy's corner value from the corner's metric terms: oddy_corner's expressions, in its order.
+inline double oddy_terms(double g11, double g22, double g12, double J) {
+  if (!(J > 0.0)) return inf;
+  const double d = g11 - g22;
+  return (d * d + 4.0 * g12 * g12) / (2.0 * J * J);
+}
+
+// The faces around one node while it is being moved: the other corners do not move, so what
+// depends on them only is taken once per node: their points, the corner opposite the node
+// (whose f_O does not involve it), the two edges that do not touch the node and their squared
+// lengths. Every value is computed by the same expressions, on the same operands, as corner by
+// corner from the mesh (oddy_corner(p[k+1] - p[k], p[k+3] - p[k])), so the same doubles; a
+// corner's squared edge length is shared with its neighbour corner's (dot(-u, -u) = dot(u, u)
+// exactly).
 struct Node_faces {
-  struct Face { Vec2 p[4]; int kv = 0; double opp = 0; };
+  // The face's corners after the node (P1), opposite (P2) and before it (P3), counter-clockwise.
+  struct Face {
+    Vec2 P1, P2, P3;
+    Vec2 A1, B3;          // P2 - P1 (corner P1's first edge), P2 - P3 (corner P3's second edge)
+    double A1A1 = 0, B3B3 = 0;
+    double opp = 0;       // f_O of the corner at P2
+    bool opp_sure = true; // the corner at P2 turns left clearly (all_positive's rounding bound)
+    int kv = 0;           // the node's index among the face's corners
+  };
+  // The three corners that move with the node x: their edge vectors and metric terms.
+  struct Corners {
+    Vec2 u, w;  // P1 - x, P3 - x: the node corner's edges
+    Vec2 bu, aw; // x - P1 (corner P1's second edge), x - P3 (corner P3's first edge)
+    double uu, ww;
+    double c0, c1, c3; // f_O at the node, at P1, at P3
+    double g12_0, J0, g12_1, J1, g12_3, J3;
+  };
   std::vector<Face> f;
   int n = 0;
   int power = 1; // the objective is the mean of f_O^power over the faces
@@ -51,27 +78,57 @@ struct Node_faces {
     return r;
   }
 
-  void set(const Local& L, const int* fs, int count, int v) {
+  // The faces fs[0..count) around node v (at x); h: the shortest edge or diagonal from the node
+  // to the faces' other corners (the node's length scale).
+  void set(const Local& L, const int* fs, int count, int v, const Vec2& x, double& h) {
     n = count;
     if (f.size() < static_cast<std::size_t>(n)) f.resize(n);
+    h = inf;
     for (int i = 0; i < n; ++i) {
       const auto& q = L.faces[fs[i]];
       Face& F = f[i];
       F.kv = 0;
-      for (int k = 0; k < 4; ++k) { if (q[k] == v) F.kv = k; else F.p[k] = L.pos[q[k]]; }
-      const int k = (F.kv + 2) % 4;
-      F.opp = oddy_corner(F.p[(k + 1) % 4] - F.p[k], F.p[(k + 3) % 4] - F.p[k]);
+      for (int k = 0; k < 4; ++k) if (q[k] == v) F.kv = k;
+      F.P1 = L.pos[q[(F.kv + 1) % 4]];
+      F.P2 = L.pos[q[(F.kv + 2) % 4]];
+      F.P3 = L.pos[q[(F.kv + 3) % 4]];
+      F.A1 = F.P2 - F.P1;
+      F.B3 = F.P2 - F.P3;
+      F.A1A1 = dot(F.A1, F.A1);
+      F.B3B3 = dot(F.B3, F.B3);
+      const Vec2 a = F.P3 - F.P2, b = F.P1 - F.P2;
+      F.opp = oddy_corner(a, b);
+      const double c = cross(a, b), bound = 1e-12 * (std::abs(a.x * b.y) + std::abs(a.y * b.x));
+      F.opp_sure = c > bound;
+      h = std::min(h, norm(F.P1 - x));
+      h = std::min(h, norm(F.P2 - x));
+      h = std::min(h, norm(F.P3 - x));
     }
   }
-  // f_O of face i with the node at x.
+  Corners corners(const Face& F, const Vec2& x) const {
+    Corners C;
+    C.u = F.P1 - x;
+    C.w = F.P3 - x;
+    C.bu = x - F.P1;
+    C.aw = x - F.P3;
+    C.uu = dot(C.u, C.u);
+    C.ww = dot(C.w, C.w);
+    C.g12_0 = dot(C.u, C.w);
+    C.J0 = cross(C.u, C.w);
+    C.c0 = oddy_terms(C.uu, C.ww, C.g12_0, C.J0);
+    C.g12_1 = dot(F.A1, C.bu);
+    C.J1 = cross(F.A1, C.bu);
+    C.c1 = oddy_terms(F.A1A1, C.uu, C.g12_1, C.J1);
+    C.g12_3 = dot(C.aw, F.B3);
+    C.J3 = cross(C.aw, F.B3);
+    C.c3 = oddy_terms(C.ww, F.B3B3, C.g12_3, C.J3);
+    return C;
+  }
+  // f_O of face i with the node at x. std::max(m, c) keeps m when c is NaN and m never becomes
+  // NaN, so the result is the exact maximum of 0 and the non-NaN values: any order gives it.
   double face_oddy(int i, const Vec2& x) const {
-    const Face& F = f[i];
-    Vec2 p[4] = {F.p[0], F.p[1], F.p[2], F.p[3]};
-    p[F.kv] = x;
-    const int ko = (F.kv + 2) % 4;
-    double m = 0;
-    for (int k = 0; k < 4; ++k) m = std::max(m, k == ko ? F.opp : oddy_corner(p[(k + 1) % 4] - p[k], p[(k + 3) % 4] - p[k]));
-    return m;
+    const Corners C = corners(f[i], x);
+    return std::max(std::max(std::max(std::max(0.0, C.c0), C.c1), f[i].opp), C.c3);
   }
   double objective(const Vec2& x) const {
     double s = 0;
@@ -88,39 +145,67 @@ struct Node_faces {
     }
     return s / n < f0;
   }
-  // Gradient of the objective with respect to the node (the active corner of each face).
-  // With `objective`, also the objective there (the same corner values, summed as objective()).
+  // d f_O(corner with edges a, b) / da and / db, times wt (power 1: wt = 1, not multiplied).
+  void corner_gradient(const Vec2& a, const Vec2& b, double g11, double g22, double g12, double J, double wt,
+                       Vec2* fa, Vec2* fb) const {
+    const double N = (g11 - g22) * (g11 - g22) + 4 * g12 * g12;
+    const double i2 = 1.0 / (2 * J * J), i3 = N / (J * J * J);
+    if (fa) {
+      const Vec2 dNa = a * (4 * (g11 - g22)) + b * (8 * g12);
+      const Vec2 dJa{b.y, -b.x};
+      *fa = dNa * i2 - dJa * i3;
+      if (power != 1) *fa = *fa * wt;
+    }
+    if (fb) {
+      const Vec2 dNb = b * (-4 * (g11 - g22)) + a * (8 * g12);
+      const Vec2 dJb{-a.y, a.x};
+      *fb = dNb * i2 - dJb * i3;
+      if (power != 1) *fb = *fb * wt;
+    }
+  }
+  // Gradient of the objective with respect to the node (the active corner of each face: the
+  // first largest in the face's corner order). With `objective`, also the objective there (the
+  // same corner values, summed as objective()).
   Vec2 gradient(const Vec2& x, double* objective = nullptr) const {
     Vec2 g{0, 0};
     double s = 0;
     for (int i = 0; i < n; ++i) {
       const Face& F = f[i];
-      Vec2 p[4] = {F.p[0], F.p[1], F.p[2], F.p[3]};
-      const int kv = F.kv, ko = (kv + 2) % 4;
-      p[kv] = x;
+      const Corners C = corners(F, x);
+      // The corner values in the face's own order (node corner at kv), for the tie-breaking.
+      double c[4];
+      c[F.kv] = C.c0;
+      c[(F.kv + 1) % 4] = C.c1;
+      c[(F.kv + 2) % 4] = F.opp;
+      c[(F.kv + 3) % 4] = C.c3;
       int best = 0;
       double m = -1;
       double fm = 0;
       for (int k = 0; k < 4; ++k) {
-        const double c = k == ko ? F.opp : oddy_corner(p[(k + 1) % 4] - p[k], p[(k + 3) % 4] - p[k]);
-        if (c > m) { m = c; best = k; }
-        fm = std::max(fm, c);
+        if (c[k] > m) { m = c[k]; best = k; }
+        fm = std::max(fm, c[k]);
       }
       s += pw(fm);
-      const double w = power == 1 ? 1.0 : dpw(fm);
-      const int k = best, n1 = (k + 1) % 4, n2 = (k + 3) % 4;
-      if (kv != k && kv != n1 && kv != n2) continue;
-      const Vec2 a = p[n1] - p[k], b = p[n2] - p[k];
-      const double g11 = dot(a, a), g22 = dot(b, b), g12 = dot(a, b), J = cross(a, b);
-      if (!(J > 0)) continue;
-      const double N = (g11 - g22) * (g11 - g22) + 4 * g12 * g12;
-      const Vec2 dNa = a * (4 * (g11 - g22)) + b * (8 * g12), dNb = b * (-4 * (g11 - g22)) + a * (8 * g12);
-      const Vec2 dJa{b.y, -b.x}, dJb{-a.y, a.x};
-      const double i2 = 1.0 / (2 * J * J), i3 = N / (J * J * J);
-      const Vec2 fa = (dNa * i2 - dJa * i3) * w, fb = (dNb * i2 - dJb * i3) * w;
-      if (kv == k) g += -(fa + fb);
-      else if (kv == n1) g += fa;
-      else g += fb;
+      const double wt = power == 1 ? 1.0 : dpw(fm);
+      Vec2 fa, fb;
+      switch ((best - F.kv + 4) % 4) {
+        case 0: // the node's own corner: both edges move with it
+          if (!(C.J0 > 0)) break;
+          corner_gradient(C.u, C.w, C.uu, C.ww, C.g12_0, C.J0, wt, &fa, &fb);
+          g += -(fa + fb);
+          break;
+        case 1: // the corner at P1: its second edge ends at the node
+          if (!(C.J1 > 0)) break;
+          corner_gradient(F.A1, C.bu, F.A1A1, C.uu, C.g12_1, C.J1, wt, nullptr, &fb);
+          g += fb;
+          break;
+        case 3: // the corner at P3: its first edge ends at the node
+          if (!(C.J3 > 0)) break;
+          corner_gradient(C.aw, F.B3, C.ww, F.B3B3, C.g12_3, C.J3, wt, &fa, nullptr);
+          g += fa;
+          break;
+        default: break; // the opposite corner does not move with the node
+      }
     }
     if (objective) *objective = s / n;
     return g / n;
@@ -128,17 +213,21 @@ struct Node_faces {
   bool all_positive(const Vec2& x) const {
     for (int i = 0; i < n; ++i) {
       const Face& F = f[i];
-      std::array<Vec2, 4> p{F.p[0], F.p[1], F.p[2], F.p[3]};
-      p[F.kv] = x;
       // A corner whose cross product clearly exceeds the rounding bound turns left; only
-      // the doubtful ones go to the exact predicate.
-      bool sure = true;
-      for (int k = 0; k < 4 && sure; ++k) {
-        const Vec2 a = p[(k + 1) % 4] - p[k], b = p[(k + 3) % 4] - p[k];
+      // the doubtful quads go to the exact predicate (the opposite corner's test is taken once).
+      bool sure = F.opp_sure;
+      auto clear = [&](const Vec2& a, const Vec2& b) {
         const double c = cross(a, b), bound = 1e-12 * (std::abs(a.x * b.y) + std::abs(a.y * b.x));
-        if (c <= bound) sure = false;
-      }
-      if (!sure && !quad_is_positive(p)) return false;
+        return c > bound;
+      };
+      sure = sure && clear(F.P1 - x, F.P3 - x) && clear(F.A1, x - F.P1) && clear(x - F.P3, F.B3);
+      if (sure) continue;
+      std::array<Vec2, 4> p;
+      p[F.kv] = x;
+      p[(F.kv + 1) % 4] = F.P1;
+      p[(F.kv + 2) % 4] = F.P2;
+      p[(F.kv + 3) % 4] = F.P3;
+      if (!quad_is_positive(p)) return false;
     }
     return true;
   }
@@ -235,17 +324,14 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       const int n = count[vi + 1] - count[vi];
       if (n == 0) continue;
       const Vec2 x = pos[vi];
-      NF.set(L, fs, n, v);
+      double h; // local length scale: the shortest edge or diagonal at the node
+      NF.set(L, fs, n, v, x, h);
       // Free nodes: the gradient at x comes with the objective there (needed first).
       double f0;
       Vec2 G{0, 0};
       if (kind[vi] == 1) G = NF.gradient(x, &f0); else f0 = NF.objective(x);
       if (!(f0 > 0) || !std::isfinite(f0)) continue;
-      // Local length scale: the shortest edge at the node.
-      double h = inf;
-      for (int i = 0; i < n; ++i) for (int w : faces[fs[i]]) if (w != v) h = std::min(h, norm(pos[w] - x));
       if (kind[vi] == 1) {
-        
         if (!(norm(G) * h > 1e-14 * f0)) continue; // stationary
         // Hessian by forward differences of the analytic gradient, symmetrized.
         const double e = 1e-7 * h;
