@@ -4,6 +4,7 @@
 #include "gearquad/error.h"
 #include "gearquad/hertz.h"
 #include "gearquad/pair_analysis.h"
+#include "detail/side_work.h"
 
 #include <algorithm>
 #include <chrono>
@@ -197,13 +198,8 @@ Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_pro
   Pair_analysis_options po;
   po.at_pitch_point = job.refinement.at_pitch_point;
   po.rotation1 = job.refinement.rotation_deg * pi / 180.0;
-  const Pair_analysis pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
-  std::optional<Contact_result> contact = Contact_result{pair.rotation1, pair.rotation2, {}};
-  for (const Pair_contact& pc : pair.contacts) contact->contacts.push_back(pc.point);
-  if (contact->contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
-  // The model's own contact refinement goes on top of the job's areas: the job's circle at Q when
-  // [model] gives both contact_level and contact_radius, else the automatic one at every contact.
   // Both base meshes once: the contact refinement measures them, run_mesh goes on from them.
+  // They do not depend on the pair analysis: made beside it (detail/side_work.h).
   std::array<Run_options, 2> ro;
   std::array<Base_mesh, 2> base;
   for (int g = 0; g < 2; ++g) {
@@ -211,12 +207,26 @@ Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_pro
     ro[g].nseg = o.nseg;
     ro[g].refine = o.refine;
     ro[g].smooth = o.smooth;
-    if (progress) {
-      const std::string prefix = "gear " + std::to_string(g + 1) + ": ";
-      ro[g].progress = [&progress, prefix](const std::string& s, double secs, const std::string& d) { progress(prefix + s, secs, d); };
-    }
-    base[g] = run_base_mesh(job, teeth[g], ro[g]);
   }
+  auto with_progress = [](Run_options r, const Stage_progress& p) {
+    if (p) {
+      const std::string prefix = "gear " + std::to_string(r.gear) + ": ";
+      r.progress = [p, prefix](const std::string& s, double secs, const std::string& d) { p(prefix + s, secs, d); };
+    }
+    return r;
+  };
+  detail::Side_work bases(progress, [&](const Stage_progress& p) {
+    for (int g = 0; g < 2; ++g) base[g] = run_base_mesh(job, teeth[g], with_progress(ro[g], p));
+  });
+  const Pair_analysis pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
+  std::optional<Contact_result> contact = Contact_result{pair.rotation1, pair.rotation2, {}};
+  for (const Pair_contact& pc : pair.contacts) contact->contacts.push_back(pc.point);
+  if (contact->contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
+  bases.join();
+  const std::array<Run_options, 2> bare = ro;
+  for (int g = 0; g < 2; ++g) ro[g] = with_progress(ro[g], progress);
+  // The model's own contact refinement goes on top of the job's areas: the job's circle at Q when
+  // [model] gives both contact_level and contact_radius, else the automatic one at every contact.
   Pair_analysis pair_out = pair;
   std::array<Job, 2> mj{job, job};
   if (job.model.contact_level > 0 && job.model.contact_radius > 0) {
@@ -246,8 +256,15 @@ Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_pro
   }
   std::array<Pair_gear, 2> gears;
   std::array<std::vector<Refinement_area>, 2> contact_areas;
+  // Gear 2 beside gear 1; its errors and reports come after gear 1's, as one after the other.
+  std::array<Mesh_run, 2> runs;
+  detail::Side_work gear2(progress, [&](const Stage_progress& p) {
+    runs[1] = run_mesh(mj[1], teeth[1], std::move(base[1]), contact, with_progress(bare[1], p));
+  });
+  runs[0] = run_mesh(mj[0], teeth[0], std::move(base[0]), contact, ro[0]);
   for (int g = 0; g < 2; ++g) {
-    Mesh_run run = run_mesh(mj[g], teeth[g], std::move(base[g]), contact, ro[g]);
+    if (g == 1) gear2.join();
+    Mesh_run& run = runs[g];
     // The shape floor of `gearquad mesh`, with the stage that broke it.
     if (o.method == "proposed") {
       const Shape_floor shape = check_shape_floor(run.mesh());
