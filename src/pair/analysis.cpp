@@ -1,6 +1,7 @@
 // The pair analysis (pair_analysis.h): operating pressure angles, contact ratios from the flanks,
 // backlash or interference, the centre distances that work, every contact at the position.
 #include "detail/pair_geometry.h"
+#include "detail/side_work.h"
 
 namespace gearquad {
 using namespace detail;
@@ -88,9 +89,8 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
     }
   }
 
-  // Both sides: operating pressure angle, contact ratio.
-  for (int s = 0; s < 2; ++s) {
-    Side_analysis& S = r.side[s];
+  // One side: operating pressure angle, contact ratio.
+  auto analyse_side = [&](const int s, Side_analysis& S, std::vector<std::string>& warnings) {
     const Flank f = s == drive_side ? right_flank : left_flank;
     const double rb1 = g1.base_radius[f], rb2 = g2.base_radius[f];
     const bool involute = !g1.from_points && !g2.from_points && rb1 > 0 && rb2 > 0;
@@ -103,7 +103,7 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
       S.operating_pressure_angle_deg = deg(aw);
       const double pb = 2 * pi * rb1 / z1;
       if (std::abs(pb - 2 * pi * rb2 / z2) > 1e-9 * pb)
-        r.warnings.push_back(std::string("the base pitches of the ") + (s == drive_side ? "right" : "left") + " flanks differ (" +
+        warnings.push_back(std::string("the base pitches of the ") + (s == drive_side ? "right" : "left") + " flanks differ (" +
                              mm(pb) + " and " + mm(2 * pi * rb2 / z2) + "): the involutes are not conjugate");
       S.contact_ratio_tip_circles = involute_ratio(ra1, rb1, ra2, rb2, a, aw, pb);
       // Path of contact on the line of action, from T1 (gear 1's base tangent point).
@@ -122,8 +122,8 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
     }
     if (!sw.found) {
       if (s == coast_side) {
-        r.warnings.push_back("the coast (left) flanks never touch on their profiles at this centre distance");
-        continue;
+        warnings.push_back("the coast (left) flanks never touch on their profiles at this centre distance");
+        return;
       }
       throw Error(at + "the active profiles of the right flanks never meet (the tips reach only the other gear's fillets "
                   "or miss its flanks); " + range_text(centre_distance_range(g1, g2, o.allowed_interference)));
@@ -139,7 +139,22 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
     S.tooth2 = sw.c - sw.k1;
     S.contact_start_rotation1 = s == drive_side ? sw.lo : -sw.hi;
     S.contact_end_rotation1 = s == drive_side ? sw.hi : -sw.lo;
-  }
+  };
+  // The coast side and the contacts at the position do not depend on the drive side: on a second
+  // thread beside it (detail/side_work.h); errors and warnings in the order of one after the other.
+  std::vector<std::string> coast_warnings;
+  detail::Side_work coast({}, [&](const Stage_progress&) { analyse_side(coast_side, r.side[coast_side], coast_warnings); });
+  Contact_result c;
+  detail::Side_work contacts_at({}, [&](const Stage_progress&) {
+    try {
+      c = tooth_contact_analysis(g1, g2, a, phi, o.contact_tolerance);
+    } catch (const Error&) {
+      c.contacts.clear();
+    }
+  });
+  analyse_side(drive_side, r.side[drive_side], r.warnings);
+  coast.join();
+  r.warnings.insert(r.warnings.end(), coast_warnings.begin(), coast_warnings.end());
   if (r.side[drive_side].contact_ratio < 1.0) {
     r.contact_ratio_below_one = true;
     r.warnings.push_back("the transverse contact ratio of the right (drive) flanks is " + fmt(r.side[drive_side].contact_ratio, 4) +
@@ -188,12 +203,7 @@ Pair_analysis analyse_pair(const Tooth& g1, const Tooth& g2, double a, const Pai
   }
 
   // The contacts at the position: the tooth contact analysis the FE model uses.
-  Contact_result c;
-  try {
-    c = tooth_contact_analysis(g1, g2, a, phi, o.contact_tolerance);
-  } catch (const Error&) {
-    c.contacts.clear();
-  }
+  contacts_at.join();
   r.rotation1 = phi;
   r.rotation2 = c.rotation2;
   bool any_on_profiles = false;
