@@ -231,15 +231,23 @@ Output_files::Output_files() = default;
 Output_files::~Output_files() = default; // File's destructor removes what was not moved
 
 void Output_files::finish_current() {
-  if (files_.empty() || files_.back()->closed) return;
-  File& f = *files_.back();
-  f.close_file();
-  sizes_.push_back({f.path, f.position()});
+  for (auto& p : files_) { // the last one, or those started with open_also
+    File& f = *p;
+    if (f.closed) continue;
+    f.close_file();
+    sizes_.push_back({f.path, f.position()});
+  }
 }
 
 Sink& Output_files::open(const std::string& path) {
   if (committed_) throw Error("internal: Output_files::open after commit");
   finish_current();
+  files_.push_back(std::make_unique<File>(path));
+  return *files_.back();
+}
+
+Sink& Output_files::open_also(const std::string& path) {
+  if (committed_) throw Error("internal: Output_files::open_also after commit");
   files_.push_back(std::make_unique<File>(path));
   return *files_.back();
 }

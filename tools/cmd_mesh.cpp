@@ -23,11 +23,22 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <string>
+#include <thread>
 
 namespace gearquad::cli {
+namespace {
+// GEARQUAD_THREADS=1: everything on one thread (as the library, detail/side_work.h).
+bool one_thread() {
+  const char* e = std::getenv("GEARQUAD_THREADS");
+  return e && std::string(e) == "1";
+}
+} // namespace
 
 std::string out_path(const std::string& dir, const char* name) { return (std::filesystem::path(dir) / name).string(); }
 
@@ -243,12 +254,45 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
     written.push_back(name);
   };
   const Vtu_encoding enc = oo.vtu_encoding();
-  if (oo.vtu)
-    write("mesh.vtu", "write_vtu",
-          enc == Vtu_encoding::ascii ? "VTK XML ASCII" : enc == Vtu_encoding::zlib ? "VTK XML appended, zlib" : "VTK XML appended, raw",
-          [&](Sink& s) { write_vtu(s, mesh, enc); });
-  if (oo.msh)
-    write("mesh.msh", "write_msh", oo.ascii ? "Gmsh 4.1 ASCII" : "Gmsh 4.1 binary", [&](Sink& s) { write_msh(s, mesh, !oo.ascii); });
+  const std::string vtu_format =
+      enc == Vtu_encoding::ascii ? "VTK XML ASCII" : enc == Vtu_encoding::zlib ? "VTK XML appended, zlib" : "VTK XML appended, raw";
+  const std::string msh_format = oo.ascii ? "Gmsh 4.1 ASCII" : "Gmsh 4.1 binary";
+  if (oo.vtu && oo.msh && std::thread::hardware_concurrency() > 1 && !one_thread()) {
+    // The two files do not depend on each other: mesh.msh on a second thread beside mesh.vtu
+    // (both only read the mesh). Reported as one after the other.
+    Sink& sv = out.open(out_path(dir, "mesh.vtu"));
+    Sink& sm = out.open_also(out_path(dir, "mesh.msh"));
+    double secs_msh = 0;
+    std::exception_ptr msh_error;
+    std::thread msh_thread([&] {
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        write_msh(sm, mesh, !oo.ascii);
+      } catch (...) {
+        msh_error = std::current_exception();
+      }
+      secs_msh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    });
+    const auto tv = P.begin("writing mesh.vtu");
+    try {
+      write_vtu(sv, mesh, enc);
+    } catch (...) {
+      msh_thread.join();
+      throw;
+    }
+    timing["write_vtu"] = P.done(tv, "wrote mesh.vtu", megabytes(sv.position()) + ", " + vtu_format);
+    msh_thread.join();
+    if (msh_error) std::rethrow_exception(msh_error);
+    P.line("wrote mesh.msh", secs_msh, megabytes(sm.position()) + ", " + msh_format);
+    timing["write_msh"] = secs_msh;
+    files["mesh.vtu"] = {{"format", vtu_format}, {"bytes", sv.position()}};
+    files["mesh.msh"] = {{"format", msh_format}, {"bytes", sm.position()}};
+    written.push_back("mesh.vtu");
+    written.push_back("mesh.msh");
+  } else {
+    if (oo.vtu) write("mesh.vtu", "write_vtu", vtu_format, [&](Sink& s) { write_vtu(s, mesh, enc); });
+    if (oo.msh) write("mesh.msh", "write_msh", msh_format, [&](Sink& s) { write_msh(s, mesh, !oo.ascii); });
+  }
   if (svg) write("mesh.svg", "write_svg", "SVG", [&](Sink& s) { write_svg(s, mesh, so); });
   const Base_mesh_report& br = bm.report;
   const double in_pipeline = br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing +

@@ -82,6 +82,10 @@ public:
   Output_files& operator=(const Output_files&) = delete;
   /// Starts `path`; the previously opened file is finished (flushed, closed, errors thrown).
   Sink& open(const std::string& path);
+  /// Starts `path` and leaves the files opened before open: for writing several at once, each
+  /// from one thread. The next open() or commit() (after the writing threads are joined)
+  /// finishes every open file, in open() order.
+  Sink& open_also(const std::string& path);
   /// Finishes the current file, then moves every file into place.
   void commit();
   /// Bytes of each file written so far (after it was finished), in open() order.
