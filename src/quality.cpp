@@ -1,9 +1,11 @@
 #include "gearquad/quality.h"
 #include "gearquad/mesh_checks.h"
+#include "detail/side_work.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace gearquad {
 
@@ -87,8 +89,9 @@ struct Summary_acc {
     s.oddy_counts.assign(s.oddy_bins.size(), 0);
     oddy.reserve(n);
   }
-  void add(const std::array<Vec2, 4>& q, const Quad_quality& r) {
-    if (!quad_is_positive(q)) ++s.inverted;
+  void add(const std::array<Vec2, 4>& q, const Quad_quality& r) { add(quad_is_positive(q), r); }
+  void add(bool positive, const Quad_quality& r) {
+    if (!positive) ++s.inverted;
     oddy.push_back(r.oddy);
     sum += r.oddy;
     sj_sum += r.scaled_jacobian;
@@ -129,27 +132,50 @@ Quality_summary compute_quality(Mesh& m) {
   auto amin = m.add_property_map<Face_index, double>("f:gq_min_angle", 0.0).first;
   auto amax = m.add_property_map<Face_index, double>("f:gq_max_angle", 0.0).first;
   auto ar = m.add_property_map<Face_index, double>("f:gq_aspect_ratio", 0.0).first;
-  // Each face's metrics once, straight from the mesh, stored and summarized (mesh_quads and
-  // summarize_quality would give the same numbers, with a copy of every corner and the
-  // metrics computed twice).
-  Summary_acc acc(m.number_of_faces());
-  for (Face_index f : m.faces()) {
-    std::array<Vec2, 4> q;
-    const Halfedge_index h0 = m.halfedge(f);
-    Halfedge_index h = h0;
-    int k = 0;
-    do {
-      if (k < 4) { const Point_3& p = m.point(m.target(h)); q[k] = {p.x(), p.y()}; }
-      ++k;
-      h = m.next(h);
-    } while (h != h0);
-    const Quad_quality r = quad_quality(q);
-    M.quality[f] = r.oddy;
-    sj[f] = r.scaled_jacobian;
-    amin[f] = r.min_angle;
-    amax[f] = r.max_angle;
-    ar[f] = r.aspect_ratio;
-    acc.add(q, r);
+  // Each face's metrics once, straight from the mesh, stored (faces in two halves on two threads
+  // for large meshes: each face's numbers do not depend on the others), then summarized in face
+  // order from what was stored (mesh_quads and summarize_quality give the same numbers).
+  std::vector<Face_index> faces(m.faces().begin(), m.faces().end());
+  std::vector<char> positive(faces.size(), 0);
+  auto measure = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) {
+      const Face_index f = faces[i];
+      std::array<Vec2, 4> q;
+      const Halfedge_index h0 = m.halfedge(f);
+      Halfedge_index h = h0;
+      int k = 0;
+      do {
+        if (k < 4) { const Point_3& p = m.point(m.target(h)); q[k] = {p.x(), p.y()}; }
+        ++k;
+        h = m.next(h);
+      } while (h != h0);
+      const Quad_quality r = quad_quality(q);
+      M.quality[f] = r.oddy;
+      sj[f] = r.scaled_jacobian;
+      amin[f] = r.min_angle;
+      amax[f] = r.max_angle;
+      ar[f] = r.aspect_ratio;
+      positive[i] = quad_is_positive(q);
+    }
+  };
+  const std::size_t n = faces.size(), half = n / 2;
+  if (n >= 50000 && detail::Side_work::parallel()) {
+    std::thread second([&] { measure(half, n); });
+    measure(0, half);
+    second.join();
+  } else {
+    measure(0, n);
+  }
+  Summary_acc acc(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Face_index f = faces[i];
+    Quad_quality r;
+    r.oddy = M.quality[f];
+    r.scaled_jacobian = sj[f];
+    r.min_angle = amin[f];
+    r.max_angle = amax[f];
+    r.aspect_ratio = ar[f];
+    acc.add(positive[i] != 0, r);
   }
   return acc.finish(0, 0);
 }

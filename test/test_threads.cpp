@@ -1,0 +1,107 @@
+// The work done on second threads (detail/side_work.h: make_pair_model, analyse_pair; the
+// Output_files written at once by `gearquad mesh`) gives what one thread gives: the same model,
+// the same warnings and errors in the same order, the same files.
+#include "test_common.h"
+
+#include "gearquad/error.h"
+#include "gearquad/mesh_writers.h"
+#include "gearquad/pipeline.h"
+#include "gearquad/writers.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+using namespace gearquad;
+
+namespace {
+// f() with GEARQUAD_THREADS=1 (one thread) or unset (a second thread when there is a core).
+template <class F> auto with_threads(bool one, F f) {
+  if (one) ::setenv("GEARQUAD_THREADS", "1", 1);
+  else ::unsetenv("GEARQUAD_THREADS");
+  struct Reset { ~Reset() { ::unsetenv("GEARQUAD_THREADS"); } } reset;
+  return f();
+}
+std::string error_of(const Job& job, const Model_options& o, bool one) {
+  return with_threads(one, [&] {
+    try {
+      make_pair_model(job, o);
+      return std::string("no error");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+  });
+}
+std::string read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+} // namespace
+
+TEST_CASE("threads: a pair model on two threads equals the one-thread model, deck, meshes and warnings", "[threads]") {
+  for (const char* name : {"/paper_pair.toml", "/pairs/undercut_pinion.toml"}) {
+    INFO(name);
+    const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + name);
+    std::vector<std::string> progress[2];
+    Fe_model m[2];
+    for (int one = 0; one < 2; ++one) {
+      auto record = [&progress, one](const std::string& s, double secs, const std::string&) {
+        progress[one].push_back(s + (secs < 0 ? " begins" : " ends"));
+      };
+      m[one] = with_threads(one == 1, [&] { return make_pair_model(job, Model_options{}, record); });
+    }
+    CHECK(write_inp(m[0], Dialect::calculix) == write_inp(m[1], Dialect::calculix));
+    for (int g = 0; g < 2; ++g) CHECK(mesh_vtu(m[0].body[g].mesh) == mesh_vtu(m[1].body[g].mesh));
+    REQUIRE(m[0].pair.has_value());
+    REQUIRE(m[1].pair.has_value());
+    CHECK(m[0].pair->warnings == m[1].pair->warnings);
+    CHECK(m[0].pair->backlash_normal == m[1].pair->backlash_normal);
+    CHECK(m[0].pair->side[coast_side].contact_ratio == m[1].pair->side[coast_side].contact_ratio);
+    // The stage reports in the one-thread order: analysis, base meshes, gear 1, gear 2.
+    CHECK(progress[0] == progress[1]);
+    CHECK_FALSE(progress[0].empty());
+  }
+}
+
+TEST_CASE("threads: the pair model's errors are those of one thread", "[threads]") {
+  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  Model_options o;
+  o.refine = false;
+  o.smooth = false;
+  for (double a : {59.8, 64.5, 60.0}) {
+    job.centre_distance = a;
+    INFO("centre distance " << a);
+    const std::string two = error_of(job, o, false), one = error_of(job, o, true);
+    CHECK(two == one);
+    if (a != 60.0) CHECK(two != "no error");
+  }
+}
+
+TEST_CASE("output files: open_also writes several files at once, all finished and moved at commit", "[outputs]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = gq_test::temp_dir("outputs_open_also");
+  fs::create_directories(dir);
+  const std::string a((3 << 20) + 17, 'a'), b((2 << 20) + 5, 'b'); // beyond the 1 MB buffers
+  {
+    Output_files out;
+    Sink& sa = out.open((dir / "a.bin").string());
+    Sink& sb = out.open_also((dir / "b.bin").string());
+    std::thread t([&] { for (char c : b) sb.write(&c, 1); });
+    for (char c : a) sa.write(&c, 1);
+    t.join();
+    CHECK_FALSE(fs::exists(dir / "a.bin")); // nothing in place before commit
+    out.open((dir / "c.txt").string()).write(std::string("c"));
+    out.commit();
+    REQUIRE(out.sizes().size() == 3);
+    CHECK(out.sizes()[0].second == a.size());
+    CHECK(out.sizes()[1].second == b.size());
+    CHECK(out.sizes()[2].second == 1);
+  }
+  CHECK(read((dir / "a.bin").string()) == a);
+  CHECK(read((dir / "b.bin").string()) == b);
+  CHECK(read((dir / "c.txt").string()) == "c");
+  for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp") == std::string::npos);
+}
