@@ -6,6 +6,10 @@
 #include "gearquad/error.h"
 #include "gearquad/mesh_writers.h"
 #include "gearquad/pipeline.h"
+#include "gearquad/quality.h"
+#include "gearquad/section.h"
+#include "gearquad/geometry.h"
+#include "gearquad/base_mesh.h"
 #include "gearquad/writers.h"
 
 #include <cstdlib>
@@ -104,4 +108,27 @@ TEST_CASE("output files: open_also writes several files at once, all finished an
   CHECK(read((dir / "b.bin").string()) == b);
   CHECK(read((dir / "c.txt").string()) == "c");
   for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp") == std::string::npos);
+}
+
+TEST_CASE("threads: the quality of a large mesh, measured on two threads, is the one from its quads", "[threads]") {
+  // 3 teeth at nseg 32: 81,192 elements, above compute_quality's two-thread size.
+  Seeding_options so;
+  so.nseg = 32;
+  Base_mesh bm = make_base_mesh(make_section(make_rack_tooth(gq_test::paper_gear()), 3), so);
+  REQUIRE(bm.mesh.number_of_faces() >= 50000);
+  const Quality_summary from_quads = summarize_quality(mesh_quads(bm.mesh));
+  for (int one = 0; one < 2; ++one) {
+    const Quality_summary q = with_threads(one == 1, [&] { return compute_quality(bm.mesh); });
+    CHECK(q.elements == from_quads.elements);
+    CHECK(q.inverted == from_quads.inverted);
+    CHECK(q.oddy_avg == from_quads.oddy_avg);
+    CHECK(q.oddy_max == from_quads.oddy_max);
+    CHECK(q.oddy_median == from_quads.oddy_median);
+    CHECK(q.scaled_jacobian_avg == from_quads.scaled_jacobian_avg);
+    CHECK(q.scaled_jacobian_min == from_quads.scaled_jacobian_min);
+    CHECK(q.min_angle_min == from_quads.min_angle_min);
+    CHECK(q.max_angle_max == from_quads.max_angle_max);
+    CHECK(q.aspect_ratio_max == from_quads.aspect_ratio_max);
+    CHECK(q.oddy_counts == from_quads.oddy_counts);
+  }
 }
