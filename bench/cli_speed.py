@@ -14,6 +14,7 @@ a Markdown table (also written to OUT/cli_speed.md):
 
 Usage: bench/cli_speed.py [--gearquad build/gearquad] [--reps 3] [--gmsh-reps 1] [--no-gmsh]
                           [--out out/cli_speed] [--only NAME[,NAME...]] [--gmsh-size 5=S5,6=S6]
+                          [--one-thread]
 """
 import argparse
 import json
@@ -126,6 +127,8 @@ def main():
     ap.add_argument("--gmsh-size", default="",
                     help="known gmsh element sizes per order of magnitude, e.g. 5=0.07638,6=0.02407 (skips the calibration)")
     ap.add_argument("--only", default="", help="comma-separated case names (e5, e6, refined, paper_mesh, paper_model)")
+    ap.add_argument("--one-thread", action="store_true",
+                    help="run gearquad with GEARQUAD_THREADS=1 (no second thread), to compare with the default")
     a = ap.parse_args()
     gq = os.path.abspath(a.gearquad)
     os.makedirs(a.out, exist_ok=True)
@@ -146,7 +149,8 @@ def main():
         walls, rss = [], []
         for _ in range(a.reps):
             shutil.rmtree(d, ignore_errors=True)
-            w, m, _ = timed([gq] + args + ["-o", d] + ([] if a.no_quiet else ["--quiet"]))
+            w, m, _ = timed([gq] + args + ["-o", d] + ([] if a.no_quiet else ["--quiet"]),
+                            env=dict(os.environ, GEARQUAD_THREADS="1") if a.one_thread else None)
             walls.append(w)
             rss.append(m)
         rep = json.load(open(os.path.join(d, "report.json")))
