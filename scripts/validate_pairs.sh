@@ -7,7 +7,8 @@
 # beside ISO 6336-3 method B. Writes out/validate_pairs/<name>/ and out/validate_pairs/table.md.
 # Usage: scripts/validate_pairs.sh [job.toml ...]   (default: the paper's pair without its
 # [model] contact override, the paper's pair as it is, and data/pairs/*.toml but
-# high_contact_ratio, which is long; give it by name to include it)
+# high_contact_ratio, which is long; give it by name to include it). SKIP_VERIFY="name ..." solves
+# those jobs without --verify (a convergence run too large for the machine); THREADS=N for ccx.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 gq=./build/gearquad
@@ -24,7 +25,9 @@ for job in "${jobs[@]}"; do
   name=$(basename "$job" .toml)
   echo "== $name"
   rm -rf "${out:?}/$name"
-  "$gq" solve "$job" -o "$out/$name" --verify --quiet > "$out/$name.log" 2>&1 || echo "   (did not solve: $(tail -1 "$out/$name.log"))"
+  verify=--verify
+  case " ${SKIP_VERIFY:-} " in *" $name "*) verify= ;; esac
+  "$gq" solve "$job" -o "$out/$name" $verify --threads "${THREADS:-1}" --quiet > "$out/$name.log" 2>&1 || echo "   (did not solve: $(tail -1 "$out/$name.log"))"
 done
 python3 - "$out" "${jobs[@]}" <<'PY'
 import json, os, sys

@@ -12,6 +12,21 @@
 
 namespace gearquad {
 
+double contact_element_size(double half_width, double curvature1, double curvature2, int contact_elements) {
+  if (!(half_width > 0) || contact_elements <= 0)
+    throw Error("contact_element_size: give a positive Hertz half-width and contact_elements (got " +
+                std::to_string(half_width) + " mm, " + std::to_string(contact_elements) + ")");
+  const double k = curvature1 + curvature2, k_max = std::max(std::abs(curvature1), std::abs(curvature2));
+  if (!(k > 0)) throw Error("contact_element_size: conforming flanks (curvature sum <= 0) have no Hertz width");
+  // Straight element faces on a flank of radius R miss it by up to h^2 / (8 R); against the
+  // contact's own gap x^2 / (2 R_eff) that ripples the pressure by about pi R_eff / (4 n R) of p0
+  // (n = 2 b / h). Equal convex flanks (R_eff / R = 1/2) are the reference: n is scaled by
+  // (R_eff / min|R|) / (1/2) where the flanks are more tightly curved than that.
+  const double ratio = k_max / k; // R_eff / min |R|
+  const double factor = std::max(1.0, ratio / 0.5);
+  return 2 * half_width / contact_elements / factor;
+}
+
 namespace {
 
 // Flank spacing of a mesh (gear frame) at parameter t of tooth k's right profile: the distance
@@ -33,12 +48,13 @@ double flank_spacing(const Mesh& mesh, int tooth, double t) {
 // The automatic contact refinement at one contact (Model_options::contact_elements): Hertz's
 // half-width from the torque's normal load T / lever1 shared equally by the pairs in contact
 // (for the element size) and from the whole load (for the radius, 3 b), target flank element
-// size h = 2 b / contact_elements, and per gear the level ceil(log2(h_base / h)) from the base
+// size h = contact_element_size (2 b / contact_elements, smaller on tightly curved flanks), and per gear the level ceil(log2(h_base / h)) from the base
 // mesh's flank spacing h_base at the contact (at most 10).
 struct Contact_refinement {
   int tooth1 = 0, tooth2 = 0;
   std::array<Vec2, 2> local;          // the contact point in each gear's frame
   double half_width_shared = 0, half_width_whole = 0, target_size = 0, radius = 0;
+  double curvature_factor = 1;        // contact_elements scaled by the flanks' curvature
   std::array<double, 2> base_size{};  // flank spacing of each base mesh at the contact, mm
   std::array<int, 2> level{};
   bool capped = false;                // the level was limited to 10
@@ -66,7 +82,8 @@ std::vector<Contact_refinement> contact_refinement(const Job& job, const std::ar
     } catch (const Error&) {
       continue; // conforming or edge contact: no Hertz width to resolve
     }
-    cr.target_size = 2 * cr.half_width_shared / o.contact_elements;
+    cr.target_size = contact_element_size(cr.half_width_shared, pc.curvature1, pc.curvature2, o.contact_elements);
+    cr.curvature_factor = 2 * cr.half_width_shared / o.contact_elements / cr.target_size;
     cr.radius = job.model.contact_radius > 0 ? job.model.contact_radius
                                               : std::max(3.0 * cr.half_width_whole, 4.0 * cr.target_size);
     for (int g = 0; g < 2; ++g) {

@@ -63,6 +63,14 @@ Base_mesh run_base_mesh(const Job& job, const Tooth& tooth, const Run_options& o
 Mesh_run run_mesh(const Job& job, const Tooth& tooth, Base_mesh base, const std::optional<Contact_result>& contact,
                   const Run_options& options);
 
+/// The automatic contact refinement's target flank element size at one contact (mm): 2 b / n
+/// for the contact width 2 b to hold n = contact_elements elements, with n scaled up by
+/// (R_eff / min|R|) / (1/2) where the flanks (signed curvatures, 1/mm, convex > 0) are more
+/// tightly curved than equal convex cylinders, e.g. convex-concave contacts (their straight
+/// element faces ripple the pressure by about pi R_eff / (4 n min|R|) of p0). Throws Error for
+/// b <= 0, n <= 0 or conforming flanks.
+double contact_element_size(double half_width, double curvature1, double curvature2, int contact_elements);
+
 /// The job's pair as a finite element model: the contact analysis once, both gears meshed by
 /// run_mesh (with the [model] contact refinement on top of the job's areas, or as Argyris
 /// meshes of about as many elements with options.method = "argyris"), then make_pair_model of
