@@ -9,6 +9,8 @@ set(GEARQUAD_TESTS test_curve test_geometry test_profile test_job test_decomposi
     test_mesh_readers test_output_files)
 # The mesh cycle (issue 12).
 list(APPEND GEARQUAD_TESTS test_cycle)
+# The automatic contact refinement's size rule (issue 10).
+list(APPEND GEARQUAD_TESTS test_pipeline_contact)
 foreach(t ${GEARQUAD_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE gearquad gearquad_test_main)
