@@ -48,13 +48,13 @@ double flank_spacing(const Mesh& mesh, int tooth, double t) {
 // The automatic contact refinement at one contact (Model_options::contact_elements): Hertz's
 // half-width from the torque's normal load T / lever1 shared equally by the pairs in contact
 // (for the element size) and from the whole load (for the radius, 3 b), target flank element
-// size h = contact_element_size (2 b / contact_elements, smaller on tightly curved flanks), and per gear the level ceil(log2(h_base / h)) from the base
-// mesh's flank spacing h_base at the contact (at most 10).
+// size h = contact_element_size (2 b / contact_elements, smaller on tightly curved flanks),
+// and per gear the level ceil(log2(h_base / h)) from the base mesh's flank spacing h_base at
+// the contact (at most 10).
 struct Contact_refinement {
   int tooth1 = 0, tooth2 = 0;
   std::array<Vec2, 2> local;          // the contact point in each gear's frame
   double half_width_shared = 0, half_width_whole = 0, target_size = 0, radius = 0;
-  double curvature_factor = 1;        // contact_elements scaled by the flanks' curvature
   std::array<double, 2> base_size{};  // flank spacing of each base mesh at the contact, mm
   std::array<int, 2> level{};
   bool capped = false;                // the level was limited to 10
@@ -83,7 +83,6 @@ std::vector<Contact_refinement> contact_refinement(const Job& job, const std::ar
       continue; // conforming or edge contact: no Hertz width to resolve
     }
     cr.target_size = contact_element_size(cr.half_width_shared, pc.curvature1, pc.curvature2, o.contact_elements);
-    cr.curvature_factor = 2 * cr.half_width_shared / o.contact_elements / cr.target_size;
     cr.radius = job.model.contact_radius > 0 ? job.model.contact_radius
                                               : std::max(3.0 * cr.half_width_whole, 4.0 * cr.target_size);
     for (int g = 0; g < 2; ++g) {
