@@ -11,6 +11,8 @@ set(GEARQUAD_TESTS test_curve test_geometry test_profile test_job test_decomposi
 list(APPEND GEARQUAD_TESTS test_cycle)
 # Work on second threads gives what one thread gives (issue 14).
 list(APPEND GEARQUAD_TESTS test_threads)
+# The automatic contact refinement's size rule (issue 10).
+list(APPEND GEARQUAD_TESTS test_pipeline_contact)
 foreach(t ${GEARQUAD_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE gearquad gearquad_test_main)
