@@ -64,6 +64,9 @@ struct Refinement_report {
   /// Templates whose centre node left the patch map's point because a piece would have
   /// inverted there (strongly curved or skewed elements): moved to the best point for its pieces.
   std::size_t template_centres_moved = 0;
+  /// Template-1 elements made template 2 because no centre put their pieces above the shape
+  /// floor (mesh_checks.h; stretched elements).
+  std::size_t templates_upgraded = 0;
   double seconds = 0.0;
 };
 

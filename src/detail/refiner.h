@@ -204,11 +204,32 @@ struct Template_choice { std::uint8_t kind = 0, corner = 0; };
 /// their edge, and starts over until nothing conflicts. Returns the final leaves.
 std::vector<int> choose_templates(Refiner& refiner, std::vector<Template_choice>& choice, Refinement_report& report);
 
-/// The centre node `centre` of a template whose `pieces` quads are `n` (node ids into `pos`):
-/// left at its patch-map point when every piece is valid there; otherwise moved to where the
-/// pieces are valid and their largest f_O is smallest (it is private to the template,
-/// so nothing else moves). Returns true when it moved (refinement/template_centre.cpp).
-bool place_template_centre(std::vector<Vec2>& pos, const std::array<std::array<int, 4>, 4>& n, int pieces, int centre);
+using Dyadic = std::array<std::uint32_t, 2>;
+
+/// The pieces of template `tc` on cell c as dyadic points of its face, and the index of the
+/// centre in each piece; returns the number of pieces (refinement/template_centre.cpp).
+int template_layout(const Cell& c, Template_choice tc, std::array<std::array<Dyadic, 4>, 4>& d, std::array<int, 4>& at);
+
+/// A template's pieces as points (the centre at its patch-map point) and the centre's index in each.
+struct Template_pieces {
+  int count = 0;
+  std::array<std::array<Vec2, 4>, 4> q;
+  std::array<int, 4> at{};
+};
+/// The pieces of template `tc` on leaf ci; creates no node (refinement/template_centre.cpp).
+Template_pieces template_pieces(Refiner& refiner, int ci, Template_choice tc);
+
+/// Where a template's centre goes: `start` (the patch-map point) when every piece is valid and
+/// above the shape floor (mesh_checks.h) there; else the best point of the kernel (the centres
+/// that keep every piece valid, exact): largest smallest scaled Jacobian, then smallest largest
+/// f_O. `valid` false: the kernel is empty; `meets_floor` false: no centre gives pieces above
+/// the floor (refinement/template_centre.cpp).
+struct Centre_fit {
+  Vec2 at;
+  bool moved = false, valid = false, meets_floor = false;
+  double scaled_jacobian = 0; ///< the smallest over the pieces at `at`
+};
+Centre_fit fit_template_centre(const Template_pieces& pieces, const Vec2& start);
 
 /// The Surface_mesh of the leaves and their templates, with the gq_ maps (refinement/assembly.cpp).
 Mesh assemble_refined_mesh(Refiner& refiner, const std::vector<int>& leaves, const std::vector<Template_choice>& choice,

@@ -9,8 +9,6 @@
 namespace gearquad::detail {
 namespace {
 
-using Dyadic = std::array<std::uint32_t, 2>;
-
 // Counts of the subdivided mesh before the templates (hanging nodes included).
 void count_subdivided(Refiner& r, const std::vector<int>& leaves, Refinement_report& report) {
   std::vector<char> seen(r.pos.size() + 4 * leaves.size(), 0);
@@ -43,13 +41,10 @@ public:
       emit(c, c.nodes, {cor(0), cor(1), cor(2), cor(3)}, level, c.level == 0 ? fi.transition : 0);
       return;
     }
-    const std::uint32_t h = (ONE >> c.level) / 2;
-    const Dyadic O{U[0] + h, V[0] + h};
-    auto mid = [&](int k) { const int k1 = (k + 1) % 4; return Dyadic{(U[k] + U[k1]) / 2, (V[k] + V[k1]) / 2}; };
     // Corners come from the leaf (one may be its parent's centre, which has no key); edge
     // midpoints and the centre by key, shared with the neighbours.
     auto ids = [&](const std::array<Dyadic, 4>& d) {
-      std::array<int, 4> n;
+      std::array<int, 4> n{};
       for (int k = 0; k < 4; ++k) {
         int corner = -1;
         for (int q = 0; q < 4; ++q) if (d[k] == cor(q)) corner = q;
@@ -58,25 +53,21 @@ public:
       return n;
     };
     std::array<std::array<Dyadic, 4>, 4> d;
-    int pieces, lvl;
-    if (tc.kind == 2) {
-      ++report_.template2;
-      pieces = 4;
-      lvl = level + 1;
-      for (int k = 0; k < 4; ++k) d[k] = {cor(k), mid(k), O, mid((k + 3) % 4)};
-    } else {
-      ++report_.template1;
-      const int k = tc.corner;
-      ++report_.template1_by_corner[k];
-      pieces = 3;
-      lvl = level;
-      d[0] = {cor(k), mid(k), O, mid((k + 3) % 4)};
-      d[1] = {mid(k), cor(k + 1), cor(k + 2), O};
-      d[2] = {O, cor(k + 2), cor(k + 3), mid((k + 3) % 4)};
-    }
-    std::array<std::array<int, 4>, 4> n;
+    std::array<int, 4> at;
+    const int pieces = template_layout(c, tc, d, at);
+    const int lvl = tc.kind == 2 ? level + 1 : level;
+    if (tc.kind == 2) ++report_.template2;
+    else { ++report_.template1; ++report_.template1_by_corner[tc.corner]; }
+    std::array<std::array<int, 4>, 4> n{};
     for (int p = 0; p < pieces; ++p) n[p] = ids(d[p]);
-    if (place_template_centre(r_.pos, n, pieces, r_.node(c.face, O[0], O[1]))) ++report_.template_centres_moved;
+    const int centre = n[0][at[0]];
+    Template_pieces T;
+    T.count = pieces;
+    T.at = at;
+    for (int p = 0; p < pieces; ++p)
+      for (int k = 0; k < 4; ++k) T.q[p][k] = r_.pos[n[p][k]];
+    const Centre_fit fit = fit_template_centre(T, r_.pos[centre]);
+    if (fit.moved) { r_.pos[centre] = fit.at; ++report_.template_centres_moved; }
     for (int p = 0; p < pieces; ++p) emit(c, n[p], d[p], lvl, tc.kind);
   }
 

@@ -7,7 +7,11 @@
 //   closure       any leaf whose split edges fit neither template gets more split edges; a split
 //                 that would put a node inside a coarser leaf's edge marks that leaf a conflict;
 //   choice        template 1 (two adjacent split edges) or 2 (all four) per leaf.
-// Conflicts are refined, the mesh balanced again, and the whole pass starts over.
+// Conflicts are refined, the mesh balanced again, and the whole pass starts over. When nothing
+// conflicts, every template's pieces are checked with their best centre (template_centre.cpp):
+// a template 1 that no centre lifts above the shape floor (a stretched element: its pieces span
+// the long edge with the short one halved) becomes a template 2, whose pieces are the element's
+// quarters, and the pass starts over with it.
 #include "detail/refiner.h"
 #include "gearquad/error.h"
 
@@ -22,8 +26,8 @@ constexpr int max_passes = 64;
 class Transition_pass {
 public:
   Transition_pass(Refiner& r, std::vector<Template_choice>& choice, std::vector<int>& conflicts,
-                  std::vector<char>& in_conflict)
-      : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict) {}
+                  std::vector<char>& in_conflict, const std::vector<char>& upgraded)
+      : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict), upgraded_(upgraded) {}
 
   /// Chooses the templates of the depth-lvl leaves L.
   void run(const std::vector<int>& L) {
@@ -45,6 +49,7 @@ private:
   std::vector<Template_choice>& choice_;
   std::vector<int>& conflicts_;
   std::vector<char>& in_conflict_;
+  const std::vector<char>& upgraded_; // leaves that take template 2 once any edge is split
   Key_map split_{1024}, colour_{1024}, gindex_{1024}; // split edges by midpoint key; colours and graph index by node key
   std::vector<Key> gkey_;
   std::vector<std::vector<int>> gadj_;
@@ -156,12 +161,13 @@ private:
       int n = 0;
       const auto sp = split_edges(ci, n);
       if (n == 0 || n == 4) continue;
-      if (n == 2) {
+      const bool upgraded = static_cast<std::size_t>(ci) < upgraded_.size() && upgraded_[ci];
+      if (n == 2 && !upgraded) {
         bool adjacent = false;
         for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) adjacent = true;
         if (adjacent) continue;
       }
-      if (n == 1) {
+      if (n == 1 && !upgraded) {
         int e = 0;
         for (int k = 0; k < 4; ++k) if (sp[k]) e = k;
         // Template 1 at one end of the split edge: prefer the active end, then the end whose
@@ -196,9 +202,26 @@ private:
   }
 };
 
+// Template-1 leaves whose pieces no centre lifts above the shape floor, marked in `upgraded`;
+// returns how many were marked.
+std::size_t upgrade_stretched(Refiner& r, const std::vector<int>& leaves, const std::vector<Template_choice>& choice,
+                              std::vector<char>& upgraded) {
+  std::size_t n = 0;
+  for (int ci : leaves) {
+    if (choice[ci].kind != 1) continue;
+    const Template_pieces T = template_pieces(r, ci, choice[ci]);
+    if (fit_template_centre(T, T.q[0][T.at[0]]).meets_floor) continue;
+    if (upgraded.size() <= static_cast<std::size_t>(ci)) upgraded.resize(r.cells.size(), 0);
+    upgraded[ci] = 1;
+    ++n;
+  }
+  return n;
+}
+
 } // namespace
 
 std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choice, Refinement_report& report) {
+  std::vector<char> upgraded;
   for (int pass = 0;; ++pass) {
     if (pass > max_passes) throw Error("internal: hanging-node removal did not converge");
     std::vector<int> leaves = r.leaves();
@@ -209,10 +232,16 @@ std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choi
     for (int ci : leaves) by_level[r.cells[ci].level].push_back(ci);
     std::vector<int> conflicts;
     std::vector<char> in_conflict(r.cells.size(), 0);
-    Transition_pass frontier_pass(r, choice, conflicts, in_conflict);
+    Transition_pass frontier_pass(r, choice, conflicts, in_conflict, upgraded);
     for (int lvl = 0; lvl < max_level; ++lvl)
       if (!by_level[lvl].empty()) frontier_pass.run(by_level[lvl]);
-    if (conflicts.empty()) return leaves;
+    if (conflicts.empty()) {
+      // Each upgrade round takes a pass; past the bound the shape floor check reports what is left.
+      const std::size_t up = pass < max_passes / 2 ? upgrade_stretched(r, leaves, choice, upgraded) : 0;
+      if (up == 0) return leaves;
+      report.templates_upgraded += up;
+      continue;
+    }
     for (int x : conflicts) if (r.cells[x].child < 0) { r.split(x); ++report.closure_splits; }
     report.balance_splits += r.balance();
   }
