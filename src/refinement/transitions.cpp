@@ -8,10 +8,12 @@
 //                 that would put a node inside a coarser leaf's edge marks that leaf a conflict;
 //   choice        template 1 (two adjacent split edges) or 2 (all four) per leaf.
 // Conflicts are refined, the mesh balanced again, and the whole pass starts over. When nothing
-// conflicts, every template's pieces are checked with their best centre (template_centre.cpp):
-// a template 1 that no centre lifts above the shape floor (a stretched element: its pieces span
-// the long edge with the short one halved) becomes a template 2, whose pieces are the element's
-// quarters, and the pass starts over with it.
+// conflicts, every template's pieces are checked with their best centre (template_centre.cpp).
+// A template 1 that no centre lifts above the shape floor (a stretched element: a piece spans the
+// long edge with the short one halved, scaled Jacobian about the aspect ratio's inverse) is put
+// at the other end of its split edge or made a template 2, whose pieces are the element's
+// quarters: in the closure when it is chosen, and, should the final check still find one, by a
+// further pass.
 #include "detail/refiner.h"
 #include "gearquad/error.h"
 
@@ -28,6 +30,9 @@ public:
   Transition_pass(Refiner& r, std::vector<Template_choice>& choice, std::vector<int>& conflicts,
                   std::vector<char>& in_conflict, const std::vector<char>& upgraded)
       : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict), upgraded_(upgraded) {}
+
+  /// Template-1 leaves made template 2 by the closure because no centre lifts them above the floor.
+  std::size_t upgrades() const { return upgrades_; }
 
   /// Chooses the templates of the depth-lvl leaves L.
   void run(const std::vector<int>& L) {
@@ -50,6 +55,7 @@ private:
   std::vector<int>& conflicts_;
   std::vector<char>& in_conflict_;
   const std::vector<char>& upgraded_; // leaves that take template 2 once any edge is split
+  std::size_t upgrades_ = 0;
   Key_map split_{1024}, colour_{1024}, gindex_{1024}; // split edges by midpoint key; colours and graph index by node key
   std::vector<Key> gkey_;
   std::vector<std::vector<int>> gadj_;
@@ -61,6 +67,15 @@ private:
     const auto ins = across_memo_.insert(static_cast<Key>(ci), static_cast<int>(across_store_.size()));
     if (ins.second) across_store_.push_back({r_.across(ci, 0), r_.across(ci, 1), r_.across(ci, 2), r_.across(ci, 3)});
     return across_store_[*ins.first];
+  }
+  // Whether template 1 at `corner` of leaf ci has a centre that puts its pieces above the
+  // shape floor (template_centre.cpp; nothing is created).
+  bool fits(int ci, int corner) {
+    Template_choice tc;
+    tc.kind = 1;
+    tc.corner = static_cast<std::uint8_t>(corner);
+    const Template_pieces T = template_pieces(r_, ci, tc);
+    return fit_template_centre(T, T.q[0][T.at[0]]).meets_floor;
   }
   int graph_node(Key k) {
     const auto ins = gindex_.insert(k, static_cast<int>(gkey_.size()));
@@ -163,9 +178,10 @@ private:
       if (n == 0 || n == 4) continue;
       const bool upgraded = static_cast<std::size_t>(ci) < upgraded_.size() && upgraded_[ci];
       if (n == 2 && !upgraded) {
-        bool adjacent = false;
-        for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) adjacent = true;
-        if (adjacent) continue;
+        int corner = -1;
+        for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) corner = (k + 1) % 4;
+        if (corner >= 0 && fits(ci, corner)) continue;
+        if (corner >= 0) ++upgrades_;
       }
       if (n == 1 && !upgraded) {
         int e = 0;
@@ -180,7 +196,15 @@ private:
         else if (across(ci)[other1] == Across::boundary) pick = other1;
         else if (across(ci)[other0] != Across::coarser) pick = other0;
         else pick = other1;
-        add_edge(ci, pick, work);
+        // The corner between e and pick; the other end when template 1 there cannot be put
+        // above the shape floor, and template 2 when neither can.
+        const int corner = pick == other0 ? c0 : c1;
+        if (!fits(ci, corner)) {
+          if (fits(ci, corner == c0 ? c1 : c0)) pick = pick == other0 ? other1 : other0;
+          else { pick = -1; ++upgrades_; }
+        }
+        if (pick >= 0) add_edge(ci, pick, work);
+        else for (int k = 0; k < 4; ++k) if (!sp[k]) add_edge(ci, k, work);
       } else {
         for (int k = 0; k < 4; ++k) if (!sp[k]) add_edge(ci, k, work);
       }
@@ -238,7 +262,7 @@ std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choi
     if (conflicts.empty()) {
       // Each upgrade round takes a pass; past the bound the shape floor check reports what is left.
       const std::size_t up = pass < max_passes / 2 ? upgrade_stretched(r, leaves, choice, upgraded) : 0;
-      if (up == 0) return leaves;
+      if (up == 0) { report.templates_upgraded += frontier_pass.upgrades(); return leaves; }
       report.templates_upgraded += up;
       continue;
     }
