@@ -9,6 +9,7 @@
 #include "gearquad/pipeline.h"
 #include "gearquad/refinement.h"
 
+#include <fstream>
 #include <map>
 
 using namespace gearquad;
@@ -279,5 +280,64 @@ TEST_CASE("refinement: the paper's example keeps every template centre at its pa
   const Mesh_run run = run_mesh(job, o);
   REQUIRE(run.refined);
   CHECK(run.refined->report.template_centres_moved == 0);
+  CHECK(run.refined->report.templates_upgraded == 0);
   CHECK(run.refined->mesh.number_of_faces() == 1793);
+}
+
+namespace {
+
+// The gear a robustness reproducer runs (its "# run:" line), refined without smoothing.
+Mesh_run refine_reproducer(const std::string& name) {
+  const std::string path = std::string(GEARQUAD_DATA_DIR) + "/../test/robustness/" + name;
+  std::ifstream in(path);
+  std::string line;
+  int gear = 1;
+  while (std::getline(in, line))
+    if (line.rfind("# run:", 0) == 0 && line.find("--gear 2") != std::string::npos) gear = 2;
+  Run_options o;
+  o.gear = gear;
+  o.smooth = false;
+  return run_mesh(read_job(path), o);
+}
+
+// No inverted element, none below the shape floor, conformal, no hanging node.
+void check_floor(const Mesh_run& run) {
+  REQUIRE(run.refined);
+  CHECK(check_shape_floor(run.base.mesh).below == 0); // a valid base mesh
+  const Validity v = check_mesh(run.refined->mesh);
+  INFO(v.problem);
+  CHECK(v.inverted == 0);
+  CHECK(v.conformal);
+  CHECK(v.hanging_nodes == 0);
+  const Shape_floor s = check_shape_floor(run.refined->mesh);
+  INFO(s.problem);
+  CHECK(s.below == 0);
+  CHECK(s.scaled_jacobian >= scaled_jacobian_floor);
+}
+
+} // namespace
+
+// Curved elements (the old refinement: one template-1 piece at scaled Jacobian 0.026 in patch F
+// of an undercut z = 8 pinion, base mesh at 0.35): the patch map's centre is moved into the
+// template's kernel.
+TEST_CASE("refinement: template centres leave no piece below the shape floor on curved elements", "[refinement]") {
+  for (const char* name : {"refinement_below_floor_curved.toml", "refinement_below_floor_s2_d919.toml"}) {
+    INFO(name);
+    const Mesh_run run = refine_reproducer(name);
+    check_floor(run);
+    CHECK(run.refined->report.template_centres_moved > 0); // the repair was needed
+    CHECK(run.refined->report.templates_upgraded == 0);    // and enough
+  }
+}
+
+// Stretched elements (aspect about 40 along the root; the old refinement: 39 and 97 template-1
+// pieces below the floor, smallest scaled Jacobians 0.004 and 0.002): no centre helps a piece that
+// spans the long edge, so those elements take template 2.
+TEST_CASE("refinement: stretched elements take template 2 where no template-1 centre reaches the shape floor", "[refinement]") {
+  for (const char* name : {"refinement_below_floor_s2_d1531.toml", "refinement_below_floor_s2_d1606.toml"}) {
+    INFO(name);
+    const Mesh_run run = refine_reproducer(name);
+    check_floor(run);
+    CHECK(run.refined->report.templates_upgraded > 0);
+  }
 }

@@ -223,13 +223,14 @@ Template_pieces template_pieces(Refiner& refiner, int ci, Template_choice tc);
 /// above the shape floor (mesh_checks.h) there; else the best point of the kernel (the centres
 /// that keep every piece valid, exact): largest smallest scaled Jacobian, then smallest largest
 /// f_O. `valid` false: the kernel is empty; `meets_floor` false: no centre gives pieces above
-/// the floor (refinement/template_centre.cpp).
+/// the floor (refinement/template_centre.cpp). `until_floor`: stop at the first point above the
+/// floor (for a yes or no).
 struct Centre_fit {
   Vec2 at;
   bool moved = false, valid = false, meets_floor = false;
   double scaled_jacobian = 0; ///< the smallest over the pieces at `at`
 };
-Centre_fit fit_template_centre(const Template_pieces& pieces, const Vec2& start);
+Centre_fit fit_template_centre(const Template_pieces& pieces, const Vec2& start, bool until_floor = false);
 
 /// The Surface_mesh of the leaves and their templates, with the gq_ maps (refinement/assembly.cpp).
 Mesh assemble_refined_mesh(Refiner& refiner, const std::vector<int>& leaves, const std::vector<Template_choice>& choice,

@@ -124,7 +124,7 @@ bool kernel_point(const Template_pieces& T, Vec2& out) {
 
 } // namespace
 
-Centre_fit fit_template_centre(const Template_pieces& T, const Vec2& start) {
+Centre_fit fit_template_centre(const Template_pieces& T, const Vec2& start, bool until_floor) {
   Centre_fit fit;
   fit.at = start;
   const Evaluation e0 = evaluate(T, start);
@@ -136,6 +136,7 @@ Centre_fit fit_template_centre(const Template_pieces& T, const Vec2& start) {
   if (!kernel_point(T, x)) return fit; // no centre makes every piece valid
   Evaluation best = evaluate(T, x);
   if (e0.valid && cost(e0) < cost(best)) { x = start; best = e0; }
+  auto done = [&] { return until_floor && meets_floor(best); };
   double size = 0;
   for (int p = 0; p < T.count; ++p)
     for (int k = 0; k < 4; ++k) if (k != T.at[p]) size = std::max(size, norm(T.q[p][k] - x));
@@ -143,7 +144,7 @@ Centre_fit fit_template_centre(const Template_pieces& T, const Vec2& start) {
   static const double dir[8][2] = {{1, 0}, {0.7071, 0.7071}, {0, 1}, {-0.7071, 0.7071},
                                    {-1, 0}, {-0.7071, -0.7071}, {0, -1}, {0.7071, -0.7071}};
   double step = 0.25 * size;
-  for (int it = 0; it < 400 && step > 1e-9 * size; ++it) {
+  for (int it = 0; it < 400 && step > 1e-9 * size && !done(); ++it) {
     Vec2 bx = x;
     Evaluation be = best;
     for (const auto& d : dir) {

@@ -28,8 +28,9 @@ constexpr int max_passes = 64;
 class Transition_pass {
 public:
   Transition_pass(Refiner& r, std::vector<Template_choice>& choice, std::vector<int>& conflicts,
-                  std::vector<char>& in_conflict, const std::vector<char>& upgraded)
-      : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict), upgraded_(upgraded) {}
+                  std::vector<char>& in_conflict, const std::vector<char>& upgraded, Key_map& fits_memo)
+      : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict), upgraded_(upgraded),
+        fits_memo_(fits_memo) {}
 
   /// Template-1 leaves made template 2 by the closure because no centre lifts them above the floor.
   std::size_t upgrades() const { return upgrades_; }
@@ -56,6 +57,7 @@ private:
   std::vector<char>& in_conflict_;
   const std::vector<char>& upgraded_; // leaves that take template 2 once any edge is split
   std::size_t upgrades_ = 0;
+  Key_map& fits_memo_; // (leaf, corner) -> whether template 1 there can be above the floor
   Key_map split_{1024}, colour_{1024}, gindex_{1024}; // split edges by midpoint key; colours and graph index by node key
   std::vector<Key> gkey_;
   std::vector<std::vector<int>> gadj_;
@@ -70,12 +72,17 @@ private:
   }
   // Whether template 1 at `corner` of leaf ci has a centre that puts its pieces above the
   // shape floor (template_centre.cpp; nothing is created).
+  // Memoized over the passes: a leaf's nodes do not move until assembly.
   bool fits(int ci, int corner) {
+    const Key k = static_cast<Key>(ci) * 4 + static_cast<Key>(corner);
+    if (const int* v = fits_memo_.find(k)) return *v != 0;
     Template_choice tc;
     tc.kind = 1;
     tc.corner = static_cast<std::uint8_t>(corner);
     const Template_pieces T = template_pieces(r_, ci, tc);
-    return fit_template_centre(T, T.q[0][T.at[0]]).meets_floor;
+    const bool ok = fit_template_centre(T, T.q[0][T.at[0]], true).meets_floor;
+    fits_memo_.insert(k, ok ? 1 : 0);
+    return ok;
   }
   int graph_node(Key k) {
     const auto ins = gindex_.insert(k, static_cast<int>(gkey_.size()));
@@ -246,6 +253,7 @@ std::size_t upgrade_stretched(Refiner& r, const std::vector<int>& leaves, const 
 
 std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choice, Refinement_report& report) {
   std::vector<char> upgraded;
+  Key_map fits_memo{1024};
   for (int pass = 0;; ++pass) {
     if (pass > max_passes) throw Error("internal: hanging-node removal did not converge");
     std::vector<int> leaves = r.leaves();
@@ -256,7 +264,7 @@ std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choi
     for (int ci : leaves) by_level[r.cells[ci].level].push_back(ci);
     std::vector<int> conflicts;
     std::vector<char> in_conflict(r.cells.size(), 0);
-    Transition_pass frontier_pass(r, choice, conflicts, in_conflict, upgraded);
+    Transition_pass frontier_pass(r, choice, conflicts, in_conflict, upgraded, fits_memo);
     for (int lvl = 0; lvl < max_level; ++lvl)
       if (!by_level[lvl].empty()) frontier_pass.run(by_level[lvl]);
     if (conflicts.empty()) {
