@@ -220,7 +220,7 @@ struct Template_pieces {
 Template_pieces template_pieces(Refiner& refiner, int ci, Template_choice tc);
 
 /// Where a template's centre goes: `start` (the patch-map point) when every piece is valid and
-/// above the shape floor (mesh_checks.h) there; else the best point of the kernel (the centres
+/// at twice the shape floor (mesh_checks.h, a margin for smoothing) there; else the best point of the kernel (the centres
 /// that keep every piece valid, exact): largest smallest scaled Jacobian, then smallest largest
 /// f_O. `valid` false: the kernel is empty; `meets_floor` false: no centre gives pieces above
 /// the floor (refinement/template_centre.cpp). `until_floor`: stop at the first point above the

@@ -84,8 +84,11 @@ Evaluation evaluate(const Template_pieces& T, const Vec2& x) {
   return e;
 }
 
+// Template pieces are held to twice the floor: smoothing moves their nodes afterwards, and a
+// piece made just above the floor was measured to end below it (0.0505 -> 0.041 on a stretched
+// element after 10 sweeps).
 bool meets_floor(const Evaluation& e) {
-  return e.valid && e.sj >= scaled_jacobian_floor && e.ratio >= edge_ratio_floor;
+  return e.valid && e.sj >= 2 * scaled_jacobian_floor && e.ratio >= edge_ratio_floor;
 }
 
 // What the search lowers (valid points only): the shortfall of the smallest scaled Jacobian
