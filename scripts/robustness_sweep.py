@@ -203,6 +203,54 @@ def trochoid_form_radius(G, f):
     return None
 
 
+# A tooth whose undercut fillets leave a neck narrower than this (x module) may be refused as
+# pinched (the decomposition's patches below the fillets need room); meshing it is valid too.
+PINCH = 0.15
+
+
+def trochoid_neck(G, f):
+    """Smallest half-width from the tooth axis of flank f's fillet (this script's own envelope of
+    the rack's tip circle, from the root up to where it meets the involute; negative where the
+    fillet passes beyond the axis)."""
+    m = G["m"]
+    al = math.radians(G["alpha"][f])
+    rho = G["rho"][f] * m
+    hf = G["hf"] * m
+    rp, ra, rf = radii(G)
+    rb = rp * math.cos(al)
+    cx = math.pi * m / 4.0 - G["thinning"] / 2.0 + (hf - rho) * math.tan(al) + rho / math.cos(al)
+    cy = rf + rho
+    phi0 = cx / rp
+    prev = None
+    best = math.inf
+    n = 30000
+    for k in range(n + 1):
+        phi = phi0 + k * 3.0 / n
+        Cx, Cy = cx - rp * phi, cy
+        dx, dy = Cx, Cy - rp
+        L = math.hypot(dx, dy)
+        if L == 0:
+            continue
+        Px, Py = Cx + rho * dx / L, Cy + rho * dy / L
+        c, s = math.cos(-phi), math.sin(-phi)
+        gx, gy = c * Px - s * Py, s * Px + c * Py
+        rr = math.hypot(gx, gy)
+        beta = math.atan2(gx, gy)
+        if rr > ra:
+            break
+        if rr > rb:
+            diff = beta - flank_half_angle(G, f, rr)
+            if (prev is None and diff > 0) or (prev is not None and prev <= 0 < diff):
+                break
+            prev = diff
+        best = min(best, rr * math.sin(beta))
+    return best
+
+
+def pinched(G):
+    return trochoid_neck(G, 0) + trochoid_neck(G, 1) < PINCH * G["m"]
+
+
 def gear_limits(G):
     """The gear's limits as (kind, margin in modules): a negative margin means the gear cannot be
     made. Also the form radii of both flanks."""
@@ -437,6 +485,7 @@ KINDS = [
     ("self_intersection", r"tooth boundary intersects itself"),
     ("refinement_below_floor", r"below the shape floor.*the refinement or smoothing made it"),
     ("below_floor", r"below the shape floor"),
+    ("pinched_tooth", r"the tooth is pinched"),
     ("decomposition", r"decomposition|patch \w folds|patch \w of tooth|rim is too thin"),
     ("refinement_inverts", r"the mesh is invalid: \d+ inverted|the mesh of gear \d is invalid \(\d+ inverted"),
     ("quality_floor", r"scaled Jacobian"),
@@ -537,6 +586,12 @@ def classify_error(d, g, cmd_kind, msg):
         if not ok:
             return "defect", "wrong_gear", msg
         return "legitimate", kind, ""
+    if kind == "pinched_tooth":
+        # Confirmed by this script's own neck of the gear the run meshes (either gear for a pair).
+        gears = [g] if g in (1, 2) else [1, 2]
+        if any(pinched(d["gears"][h - 1]) for h in gears):
+            return "legitimate", kind, ""
+        return "defect", "unconfirmed_pinched_tooth", msg
     if kind in UNCHECKED_LEGIT:
         return "legitimate", kind, ""
     # Everything else (decomposition, refinement, quality) means the tool could not mesh a gear

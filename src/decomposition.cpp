@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace gearquad {
 namespace {
@@ -44,6 +45,24 @@ Vec2 meet_axis(const Vec2& p, const Vec2& u, const char* what) {
     if (const K::Point_2* q = detail::get_if<K::Point_2>(*hit)) return {0.0, q->y()};
   }
   throw Error(std::string("the normal at ") + what + " is parallel to the tooth axis Y_L: the decomposition needs it to cross the axis");
+}
+
+bool is_fillet(int c) { return c == 1 || c == 2 || c == 7 || c == 8; }
+
+// A fillet crossing an auxiliary line: the undercut fillets come so close below the tooth that
+// no patch fits between them (the tooth's neck; measured as the fillets' smallest half-widths
+// from the axis Y_L, negative where a fillet passes beyond it).
+std::string pinched_message(const Tooth& t, const std::string& where) {
+  double left = 1e300, right = 1e300;
+  for (const Vec2& p : t.curve(BC::left_fillet).polyline(256)) left = std::min(left, -p.x);
+  for (const Vec2& p : t.curve(BC::right_fillet).polyline(256)) right = std::min(right, p.x);
+  char b[160];
+  std::snprintf(b, sizeof b, "%.4g mm (the fillets' smallest half-widths from the tooth axis %.4g + %.4g mm)",
+                left + right, left, right);
+  return "decomposition: the tooth is pinched: its undercut fillets leave a neck of " + std::string(b) +
+         ", too narrow for the patches below the fillets (" + where +
+         "); such a tooth cannot be meshed by the decomposition (nor carry load): raise the profile shift or "
+         "the number of teeth, or lower the fillet radius";
 }
 
 } // namespace
@@ -157,9 +176,10 @@ Decomposition decompose_tooth(const Tooth& t) {
                 continue;
             }
           }
-          throw Error("decomposition: curve c" + std::to_string(a) + " crosses curve c" + std::to_string(b) +
-                      " (near " + std::to_string(poly[a][i].x) + ", " + std::to_string(poly[a][i].y) +
-                      "); the auxiliary points Q9-Q16 do not split this tooth into valid patches");
+          const std::string where = "curve c" + std::to_string(a) + " crosses curve c" + std::to_string(b) + " (near " +
+                                    std::to_string(poly[a][i].x) + ", " + std::to_string(poly[a][i].y) + ")";
+          if (is_fillet(a) || is_fillet(b)) throw Error(pinched_message(t, where));
+          throw Error("decomposition: " + where + "; the auxiliary points Q9-Q16 do not split this tooth into valid patches");
         }
       }
     }

@@ -86,3 +86,25 @@ TEST_CASE("decomposition: a rim too thin for d_A is an error naming the rim", "[
   const Tooth t = make_rack_tooth(p);
   CHECK_THROWS_WITH(decompose_tooth(t), Catch::Contains("rim_inner_radius"));
 }
+
+// Strongly undercut small pinions (the robustness sweep's seed 2, designs 583 and 1340: z 8 and
+// 6, x about -0.5) whose fillets come within a tenth of the module of each other below the tooth:
+// refused as pinched with the neck's width, not as a crossing of auxiliary curves. The neck here
+// agrees with scripts/robustness_sweep.py's own trochoid (0.1234 and 0.0761 mm).
+TEST_CASE("decomposition: a pinched undercut tooth is refused naming its neck", "[decomposition]") {
+  struct Case { double m; int z; double alpha, rho, ha, hf, x; const char* neck; };
+  for (const Case& c : {Case{1.265, 8, 14.6, 0.385, 0.9, 1.545, -0.57, "neck of 0.1234 mm"},
+                        Case{1.157, 6, 14.0, 0.222, 1.037, 1.291, -0.476, "neck of 0.07614 mm"}}) {
+    Rack_gear_params p;
+    p.module = c.m;
+    p.teeth = c.z;
+    p.flank = {Flank_params{c.alpha, c.rho}, Flank_params{c.alpha, c.rho}};
+    p.addendum_coef = c.ha;
+    p.dedendum_coef = c.hf;
+    p.profile_shift = c.x;
+    const Tooth t = make_rack_tooth(p);
+    INFO(c.z);
+    CHECK_THROWS_WITH(decompose_tooth(t), Catch::Contains("the tooth is pinched") && Catch::Contains(c.neck) &&
+                                              Catch::Contains("raise the profile shift"));
+  }
+}
