@@ -64,14 +64,13 @@ endif()
 
 # The random-design robustness sweep (scripts/robustness_sweep.py, issue 15; the long run is the
 # script's): a fixed-seed sample of 300 designs through `gearquad mesh` (refined, smoothed) and a
-# share through `gearquad model`, every outcome valid or a confirmed error of a named kind. The
-# refinement's inverted or below-floor elements are another stage's open defect: the sample lets those kinds
-# pass (the run lists it) and test/robustness/known/ keeps its reproducers outside ctest.
+# share through `gearquad model`, every outcome valid or a confirmed error of a named kind
+# (test/robustness/known/ keeps open reproducers outside ctest).
 # robustness_regressions replays every reproducer in test/robustness/ and checks its outcome.
 if(GEARQUAD_BUILD_TOOLS AND Python3_Interpreter_FOUND)
   add_test(NAME robustness_sample
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/robustness_sweep.py --gearquad $<TARGET_FILE:gearquad_cli>
-                   --designs 300 --seed 1 --jobs 2 --timeout 60 --check --allow refinement_inverts,refinement_below_floor
+                   --designs 300 --seed 1 --jobs 2 --timeout 60 --check
                    --out ${CMAKE_CURRENT_BINARY_DIR}/robustness_sample)
   set_tests_properties(robustness_sample PROPERTIES TIMEOUT 600)
   add_test(NAME robustness_regressions
