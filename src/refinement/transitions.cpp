@@ -23,14 +23,15 @@
 namespace gearquad::detail {
 namespace {
 
-constexpr int max_passes = 64;
+constexpr int max_passes = 96;
 
 class Transition_pass {
 public:
   Transition_pass(Refiner& r, std::vector<Template_choice>& choice, std::vector<int>& conflicts,
-                  std::vector<char>& in_conflict, const std::vector<char>& upgraded, Key_map& fits_memo)
+                  std::vector<char>& in_conflict, const std::vector<char>& upgraded, Key_map& fits_memo,
+                  bool upgrades_on)
       : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict), upgraded_(upgraded),
-        fits_memo_(fits_memo) {}
+        fits_memo_(fits_memo), upgrades_on_(upgrades_on) {}
 
   /// Template-1 leaves made template 2 by the closure because no centre lifts them above the floor.
   std::size_t upgrades() const { return upgrades_; }
@@ -58,6 +59,7 @@ private:
   const std::vector<char>& upgraded_; // leaves that take template 2 once any edge is split
   std::size_t upgrades_ = 0;
   Key_map& fits_memo_; // (leaf, corner) -> whether template 1 there can be above the floor
+  bool upgrades_on_;
   Key_map split_{1024}, colour_{1024}, gindex_{1024}; // split edges by midpoint key; colours and graph index by node key
   std::vector<Key> gkey_;
   std::vector<std::vector<int>> gadj_;
@@ -74,6 +76,7 @@ private:
   // shape floor (template_centre.cpp; nothing is created).
   // Memoized over the passes: a leaf's nodes do not move until assembly.
   bool fits(int ci, int corner) {
+    if (!upgrades_on_) return true;
     const Key k = static_cast<Key>(ci) * 4 + static_cast<Key>(corner);
     if (const int* v = fits_memo_.find(k)) return *v != 0;
     Template_choice tc;
@@ -264,12 +267,16 @@ std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choi
     for (int ci : leaves) by_level[r.cells[ci].level].push_back(ci);
     std::vector<int> conflicts;
     std::vector<char> in_conflict(r.cells.size(), 0);
-    Transition_pass frontier_pass(r, choice, conflicts, in_conflict, upgraded, fits_memo);
+    // Upgrades can keep making conflicts (template 2 splits the edges of coarser neighbours); past
+    // 64 passes the rest go on without them and the shape floor check reports what is left.
+    const bool upgrades_on = pass < 64;
+    if (!upgrades_on) upgraded.assign(upgraded.size(), 0);
+    Transition_pass frontier_pass(r, choice, conflicts, in_conflict, upgraded, fits_memo, upgrades_on);
     for (int lvl = 0; lvl < max_level; ++lvl)
       if (!by_level[lvl].empty()) frontier_pass.run(by_level[lvl]);
     if (conflicts.empty()) {
       // Each upgrade round takes a pass; past the bound the shape floor check reports what is left.
-      const std::size_t up = pass < max_passes / 2 ? upgrade_stretched(r, leaves, choice, upgraded) : 0;
+      const std::size_t up = upgrades_on ? upgrade_stretched(r, leaves, choice, upgraded) : 0;
       if (up == 0) { report.templates_upgraded += frontier_pass.upgrades(); return leaves; }
       report.templates_upgraded += up;
       continue;
