@@ -7,7 +7,13 @@
 //   closure       any leaf whose split edges fit neither template gets more split edges; a split
 //                 that would put a node inside a coarser leaf's edge marks that leaf a conflict;
 //   choice        template 1 (two adjacent split edges) or 2 (all four) per leaf.
-// Conflicts are refined, the mesh balanced again, and the whole pass starts over.
+// Conflicts are refined, the mesh balanced again, and the whole pass starts over. When nothing
+// conflicts, every template's pieces are checked with their best centre (template_centre.cpp).
+// A template 1 that no centre lifts above the shape floor (a stretched element: a piece spans the
+// long edge with the short one halved, scaled Jacobian about the aspect ratio's inverse) is put
+// at the other end of its split edge or made a template 2, whose pieces are the element's
+// quarters: in the closure when it is chosen, and, should the final check still find one, by a
+// further pass.
 #include "detail/refiner.h"
 #include "gearquad/error.h"
 
@@ -17,13 +23,18 @@
 namespace gearquad::detail {
 namespace {
 
-constexpr int max_passes = 64;
+constexpr int max_passes = 96;
 
 class Transition_pass {
 public:
   Transition_pass(Refiner& r, std::vector<Template_choice>& choice, std::vector<int>& conflicts,
-                  std::vector<char>& in_conflict)
-      : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict) {}
+                  std::vector<char>& in_conflict, const std::vector<char>& upgraded, Key_map& fits_memo,
+                  bool upgrades_on)
+      : r_(r), choice_(choice), conflicts_(conflicts), in_conflict_(in_conflict), upgraded_(upgraded),
+        fits_memo_(fits_memo), upgrades_on_(upgrades_on) {}
+
+  /// Template-1 leaves made template 2 by the closure because no centre lifts them above the floor.
+  std::size_t upgrades() const { return upgrades_; }
 
   /// Chooses the templates of the depth-lvl leaves L.
   void run(const std::vector<int>& L) {
@@ -45,6 +56,10 @@ private:
   std::vector<Template_choice>& choice_;
   std::vector<int>& conflicts_;
   std::vector<char>& in_conflict_;
+  const std::vector<char>& upgraded_; // leaves that take template 2 once any edge is split
+  std::size_t upgrades_ = 0;
+  Key_map& fits_memo_; // (leaf, corner) -> whether template 1 there can be above the floor
+  bool upgrades_on_;
   Key_map split_{1024}, colour_{1024}, gindex_{1024}; // split edges by midpoint key; colours and graph index by node key
   std::vector<Key> gkey_;
   std::vector<std::vector<int>> gadj_;
@@ -56,6 +71,21 @@ private:
     const auto ins = across_memo_.insert(static_cast<Key>(ci), static_cast<int>(across_store_.size()));
     if (ins.second) across_store_.push_back({r_.across(ci, 0), r_.across(ci, 1), r_.across(ci, 2), r_.across(ci, 3)});
     return across_store_[*ins.first];
+  }
+  // Whether template 1 at `corner` of leaf ci has a centre that puts its pieces above the
+  // shape floor (template_centre.cpp; nothing is created).
+  // Memoized over the passes: a leaf's nodes do not move until assembly.
+  bool fits(int ci, int corner) {
+    if (!upgrades_on_) return true;
+    const Key k = static_cast<Key>(ci) * 4 + static_cast<Key>(corner);
+    if (const int* v = fits_memo_.find(k)) return *v != 0;
+    Template_choice tc;
+    tc.kind = 1;
+    tc.corner = static_cast<std::uint8_t>(corner);
+    const Template_pieces T = template_pieces(r_, ci, tc);
+    const bool ok = fit_template_centre(T, T.q[0][T.at[0]], true).meets_floor;
+    fits_memo_.insert(k, ok ? 1 : 0);
+    return ok;
   }
   int graph_node(Key k) {
     const auto ins = gindex_.insert(k, static_cast<int>(gkey_.size()));
@@ -156,12 +186,14 @@ private:
       int n = 0;
       const auto sp = split_edges(ci, n);
       if (n == 0 || n == 4) continue;
-      if (n == 2) {
-        bool adjacent = false;
-        for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) adjacent = true;
-        if (adjacent) continue;
+      const bool upgraded = static_cast<std::size_t>(ci) < upgraded_.size() && upgraded_[ci];
+      if (n == 2 && !upgraded) {
+        int corner = -1;
+        for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) corner = (k + 1) % 4;
+        if (corner >= 0 && fits(ci, corner)) continue;
+        if (corner >= 0) ++upgrades_;
       }
-      if (n == 1) {
+      if (n == 1 && !upgraded) {
         int e = 0;
         for (int k = 0; k < 4; ++k) if (sp[k]) e = k;
         // Template 1 at one end of the split edge: prefer the active end, then the end whose
@@ -174,7 +206,15 @@ private:
         else if (across(ci)[other1] == Across::boundary) pick = other1;
         else if (across(ci)[other0] != Across::coarser) pick = other0;
         else pick = other1;
-        add_edge(ci, pick, work);
+        // The corner between e and pick; the other end when template 1 there cannot be put
+        // above the shape floor, and template 2 when neither can.
+        const int corner = pick == other0 ? c0 : c1;
+        if (!fits(ci, corner)) {
+          if (fits(ci, corner == c0 ? c1 : c0)) pick = pick == other0 ? other1 : other0;
+          else { pick = -1; ++upgrades_; }
+        }
+        if (pick >= 0) add_edge(ci, pick, work);
+        else for (int k = 0; k < 4; ++k) if (!sp[k]) add_edge(ci, k, work);
       } else {
         for (int k = 0; k < 4; ++k) if (!sp[k]) add_edge(ci, k, work);
       }
@@ -196,9 +236,27 @@ private:
   }
 };
 
+// Template-1 leaves whose pieces no centre lifts above the shape floor, marked in `upgraded`;
+// returns how many were marked.
+std::size_t upgrade_stretched(Refiner& r, const std::vector<int>& leaves, const std::vector<Template_choice>& choice,
+                              std::vector<char>& upgraded) {
+  std::size_t n = 0;
+  for (int ci : leaves) {
+    if (choice[ci].kind != 1) continue;
+    const Template_pieces T = template_pieces(r, ci, choice[ci]);
+    if (fit_template_centre(T, T.q[0][T.at[0]]).meets_floor) continue;
+    if (upgraded.size() <= static_cast<std::size_t>(ci)) upgraded.resize(r.cells.size(), 0);
+    upgraded[ci] = 1;
+    ++n;
+  }
+  return n;
+}
+
 } // namespace
 
 std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choice, Refinement_report& report) {
+  std::vector<char> upgraded;
+  Key_map fits_memo{1024};
   for (int pass = 0;; ++pass) {
     if (pass > max_passes) throw Error("internal: hanging-node removal did not converge");
     std::vector<int> leaves = r.leaves();
@@ -209,10 +267,20 @@ std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choi
     for (int ci : leaves) by_level[r.cells[ci].level].push_back(ci);
     std::vector<int> conflicts;
     std::vector<char> in_conflict(r.cells.size(), 0);
-    Transition_pass frontier_pass(r, choice, conflicts, in_conflict);
+    // Upgrades can keep making conflicts (template 2 splits the edges of coarser neighbours); past
+    // 64 passes the rest go on without them and the shape floor check reports what is left.
+    const bool upgrades_on = pass < 64;
+    if (!upgrades_on) upgraded.assign(upgraded.size(), 0);
+    Transition_pass frontier_pass(r, choice, conflicts, in_conflict, upgraded, fits_memo, upgrades_on);
     for (int lvl = 0; lvl < max_level; ++lvl)
       if (!by_level[lvl].empty()) frontier_pass.run(by_level[lvl]);
-    if (conflicts.empty()) return leaves;
+    if (conflicts.empty()) {
+      // Each upgrade round takes a pass; past the bound the shape floor check reports what is left.
+      const std::size_t up = upgrades_on ? upgrade_stretched(r, leaves, choice, upgraded) : 0;
+      if (up == 0) { report.templates_upgraded += frontier_pass.upgrades(); return leaves; }
+      report.templates_upgraded += up;
+      continue;
+    }
     for (int x : conflicts) if (r.cells[x].child < 0) { r.split(x); ++report.closure_splits; }
     report.balance_splits += r.balance();
   }
