@@ -1,5 +1,6 @@
 #include "gearquad/fe_model.h"
 #include "gearquad/error.h"
+#include "gearquad/hertz.h"
 #include "gearquad/mesh_checks.h"
 
 #include <algorithm>
@@ -53,7 +54,55 @@ bool is_rim(int c) {
          c == static_cast<int>(Boundary_curve::right_rim_side);
 }
 
+bool has_tooth(const Section& s, int k) { return std::find(s.indices.begin(), s.indices.end(), k) != s.indices.end(); }
+
+bool same_pair(const Contact_point& a, const Contact_point& b) { return a.tooth1 == b.tooth1 && a.tooth2 == b.tooth2; }
+
 } // namespace
+
+double flank_gap(const Tooth& g1, const Tooth& g2, double a, const Contact_result& c, const Contact_point& p) {
+  const Vec2 O2{0.0, a};
+  // Gear 2's flank point at the same radius about O2 (t2), where gear 2 stands at this position.
+  const Vec2 w2 = to_world(gear2_pose(g2, a, c), rotate(g2.curve(Boundary_curve::right_profile).point(p.t2), -p.tooth2 * 2 * pi / g2.teeth));
+  double ang = std::atan2(w2.y - O2.y, w2.x - O2.x) - std::atan2(p.world.y - O2.y, p.world.x - O2.x);
+  while (ang > pi) ang -= 2 * pi;
+  while (ang <= -pi) ang += 2 * pi;
+  const Vec2 n = rotate(g1.curve(Boundary_curve::right_profile).left_normal(p.t1), c.rotation1 - p.tooth1 * 2 * pi / g1.teeth);
+  // The binding pair sets gear 2's rotation (the largest lag); an open pair's flank stands ahead of
+  // gear 1's point about O2 by ang > 0, the turn gear 2 would need to close it.
+  return std::max(0.0, ang) * std::abs(cross(p.world - O2, n));
+}
+
+std::vector<Pair_contact> open_flank_contacts(const Section& s1, const Section& s2, double a, const Contact_result& touching,
+                                              double max_gap) {
+  std::vector<Pair_contact> out;
+  if (!(max_gap > 0.0) || touching.contacts.empty()) return out;
+  const Tooth& g1 = s1.tooth;
+  const Tooth& g2 = s2.tooth;
+  // Every flank pair that meshes at this rotation (tolerance of a whole turn): the binding one
+  // sets gear 2's rotation, the same as the touching analysis.
+  const Contact_result all = tooth_contact_analysis(g1, g2, a, touching.rotation1, 2 * pi);
+  for (const Contact_point& cp : all.contacts) {
+    bool known = false;
+    for (const Contact_point& t : touching.contacts) known = known || same_pair(t, cp);
+    if (known || !has_tooth(s1, cp.tooth1) || !has_tooth(s2, cp.tooth2)) continue;
+    const double gap = flank_gap(g1, g2, a, touching, cp);
+    if (!(gap <= max_gap)) continue;
+    Pair_contact pc;
+    pc.point = cp;
+    const double d = 1e-9;
+    pc.on_profiles = cp.t1 > d && cp.t1 < 1 - d && cp.t2 > d && cp.t2 < 1 - d;
+    pc.curvature1 = flank_signed_curvature(g1, Boundary_curve::right_profile, cp.t1);
+    pc.curvature2 = flank_signed_curvature(g2, Boundary_curve::right_profile, cp.t2);
+    const Vec2 n = rotate(g1.curve(Boundary_curve::right_profile).left_normal(cp.t1), touching.rotation1 - cp.tooth1 * 2 * pi / g1.teeth);
+    pc.lever1 = std::abs(cross(cp.world, n));
+    pc.lever2 = std::abs(cross(cp.world - Vec2{0.0, a}, n));
+    pc.pressure_angle_deg = std::acos(std::clamp(pc.lever1 / norm(cp.world), -1.0, 1.0)) * 180.0 / pi;
+    out.push_back(pc);
+  }
+  std::sort(out.begin(), out.end(), [](const Pair_contact& x, const Pair_contact& y) { return x.point.tooth1 < y.point.tooth1; });
+  return out;
+}
 
 Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result& contact, const Pair_data& data,
                          const Model_options& o) {
@@ -89,10 +138,20 @@ Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result&
   m.facewidth = data.facewidth;
   m.torque = data.torque;
   m.contact = contact;
-  // Turn gear 2 into gear 1 by the overlap: the lever is the contact normal's distance from O2.
   const Tooth& t1 = gear1.section.tooth;
   const Tooth& t2 = gear2.section.tooth;
-  const Contact_point& cp = m.contact.contacts.front();
+  // The open flank pairs the caller did not give (the Job overload gives them, for the refinement).
+  for (const Pair_contact& pc : open_flank_contacts(gear1.section, gear2.section, data.centre_distance, contact, o.open_contact_gap))
+    m.contact.contacts.push_back(pc.point);
+  std::stable_sort(m.contact.contacts.begin(), m.contact.contacts.end(),
+                   [](const Contact_point& x, const Contact_point& y) { return x.tooth1 < y.tooth1; });
+  std::size_t binding = 0;
+  for (const Contact_point& p : m.contact.contacts) {
+    m.contact_gap.push_back(flank_gap(t1, t2, data.centre_distance, m.contact, p));
+    if (m.contact_gap.back() < m.contact_gap[binding]) binding = m.contact_gap.size() - 1;
+  }
+  // Turn gear 2 into gear 1 by the overlap: the lever is the binding contact normal's distance from O2.
+  const Contact_point& cp = m.contact.contacts[binding];
   const Vec2 n = rotate(t1.curve(Boundary_curve::right_profile).left_normal(cp.t1), m.contact.rotation1 - cp.tooth1 * 2 * pi / t1.teeth);
   const double lever2 = std::abs(cross(cp.world - Vec2{0, data.centre_distance}, n));
   m.overlap_angle = o.overlap / lever2;
@@ -211,7 +270,7 @@ std::string write_inp(const Fe_model& m, Dialect d) {
         nsets[G + "_" + tooth_name(tag.tooth) + "_" + cname].insert(id);
         if (is_rim(tag.curve)) nsets[G + "_RIM"].insert(id);
       }
-      // Contact only on the flanks that the tooth contact analysis puts in contact.
+      // Contact only on the flanks of the model's contacts (touching, or open within open_contact_gap).
       bool in_contact = false;
       for (const auto& cp : m.contact.contacts) in_contact = in_contact || tag.tooth == (b == 0 ? cp.tooth1 : cp.tooth2);
       if (tag.curve == static_cast<int>(Boundary_curve::right_profile) && in_contact) {

@@ -197,7 +197,7 @@ Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_pro
   Pair_analysis_options po;
   po.at_pitch_point = job.refinement.at_pitch_point;
   po.rotation1 = job.refinement.rotation_deg * pi / 180.0;
-  const Pair_analysis pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
+  Pair_analysis pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
   std::optional<Contact_result> contact = Contact_result{pair.rotation1, pair.rotation2, {}};
   for (const Pair_contact& pc : pair.contacts) contact->contacts.push_back(pc.point);
   if (contact->contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
@@ -216,6 +216,11 @@ Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_pro
       ro[g].progress = [&progress, prefix](const std::string& s, double secs, const std::string& d) { progress(prefix + s, secs, d); };
     }
     base[g] = run_base_mesh(job, teeth[g], ro[g]);
+  }
+  // Flank pairs open at the start within o.open_contact_gap: contacts of the model, refined as the touching ones.
+  for (const Pair_contact& pc : open_flank_contacts(base[0].section, base[1].section, job.centre_distance, *contact, o.open_contact_gap)) {
+    pair.contacts.push_back(pc);
+    contact->contacts.push_back(pc.point);
   }
   Pair_analysis pair_out = pair;
   std::array<Job, 2> mj{job, job};

@@ -276,3 +276,117 @@ TEST_CASE("fe model: flanks apart at the start fail in ccx with the hint 'no con
   CHECK(lines.size() > 20);
   CHECK(cutbacks > 0);
 }
+
+namespace {
+
+// The tip-relieved pair (data/pairs/tip_relief.toml) at a roll angle psi (deg of gear 1 from the
+// pitch point), coarse meshes: the relief shows in which flank pairs touch.
+Job tip_relief_at(double psi_deg) {
+  Job job = read_job(GEARQUAD_DATA_DIR "/pairs/tip_relief.toml");
+  const double pp = rotation_at_pitch_point(make_tooth(job, 1), make_tooth(job, 2), job.centre_distance);
+  job.refinement.at_pitch_point = false;
+  job.refinement.rotation_deg = pp * 180.0 / pi - psi_deg;
+  return job;
+}
+
+// The relief of scripts/make_tip_relief.py at roll length L (mm): C_a 11 um, linear from the
+// highest point of single contact (r = 30.3651 mm) to the tip (32 mm), base radius 30 cos 20 deg.
+double relief(double L) {
+  const double rb = 30.0 * std::cos(20.0 * pi / 180.0);
+  const double ls = std::sqrt(30.3651 * 30.3651 - rb * rb), la = std::sqrt(32.0 * 32.0 - rb * rb);
+  return L > ls ? 0.011 * (L - ls) / (la - ls) : 0.0;
+}
+
+// Both pairs' relief along the line of action at psi: the pair at s = rb tan 20 + rb psi from
+// gear 1's base tangent point and the one a base pitch further; the unloaded gap of the open
+// pair is the difference (exact for involutes, to first order in the relief).
+double relief_gap(double psi_deg) {
+  const double rb = 30.0 * std::cos(20.0 * pi / 180.0), a_sin = 60.0 * std::sin(20.0 * pi / 180.0);
+  const double pb = 2 * pi * rb / 30.0, s = rb * std::tan(20.0 * pi / 180.0) + rb * psi_deg * pi / 180.0;
+  const double e0 = relief(s) + relief(a_sin - s), e1 = relief(s + pb) + relief(a_sin - s - pb);
+  return std::abs(e1 - e0);
+}
+
+} // namespace
+
+TEST_CASE("fe model: the tip-relieved pair's open flank pair gets its contact pair with the relief's gap", "[fe_model]") {
+  // psi = -3 deg, between the start of contact and the lowest point of single contact (-2.08):
+  // gear 2's relieved tip meets gear 1 on one pair (1.29 um), gear 1's relieved tip the other
+  // (9.71 um): unloaded only the first touches, the second stands 8.42 um open.
+  Model_options o;
+  o.refine = false;
+  o.smooth = false;
+  const Job job = tip_relief_at(-3.0);
+  o.open_contact_gap = 0.0; // the earlier model: contact pairs on touching flanks only
+  const Fe_model touching = make_pair_model(job, o);
+  REQUIRE(touching.contact.contacts.size() == 1);
+  CHECK(parse(write_inp(touching, Dialect::calculix)).keywords["*CONTACT PAIR"] == 1);
+  o.open_contact_gap = 0.02;
+  const Fe_model m = make_pair_model(job, o);
+  for (std::size_t k = 0; k < m.contact.contacts.size(); ++k)
+    UNSCOPED_INFO("pair " << m.contact.contacts[k].tooth1 << "/" << m.contact.contacts[k].tooth2 << " t " << m.contact.contacts[k].t1
+                          << " " << m.contact.contacts[k].t2 << " gap " << m.contact_gap[k]);
+  REQUIRE(m.contact.contacts.size() == 2);
+  REQUIRE(m.contact_gap.size() == 2);
+  const std::size_t open = m.contact_gap[0] > m.contact_gap[1] ? 0 : 1;
+  CHECK(m.contact_gap[1 - open] < 1e-5);
+  INFO("gap " << m.contact_gap[open] << " mm, relief difference " << relief_gap(-3.0));
+  CHECK_THAT(relief_gap(-3.0), WithinAbs(0.00842, 2e-5));
+  CHECK_THAT(m.contact_gap[open], WithinAbs(relief_gap(-3.0), 5e-5));
+  // The deck has both pairs, each with its own surfaces (the open one on its own teeth).
+  const std::string deck = write_inp(m, Dialect::calculix);
+  const Deck d = parse(deck);
+  CHECK(d.keywords.at("*CONTACT PAIR") == 2);
+  const Contact_point& cp = m.contact.contacts[open];
+  auto name = [](int k) { return k < 0 ? "TM" + std::to_string(-k) : "T" + std::to_string(k); };
+  const std::string slave = "G1_" + name(cp.tooth1) + "_CONTACT", master = "G2_" + name(cp.tooth2) + "_CONTACT";
+  CHECK(d.surfaces.count(slave) == 1);
+  CHECK(d.surfaces.count(master) == 1);
+  CHECK(deck.find(slave + ", " + master + "\n") != std::string::npos);
+  CHECK(deck.find("*CONTACT PRINT, SLAVE=" + slave + ", MASTER=" + master) != std::string::npos);
+  // A bound below the gap leaves it out.
+  o.open_contact_gap = 0.5 * m.contact_gap[open];
+  CHECK(make_pair_model(job, o).contact.contacts.size() == 1);
+}
+
+TEST_CASE("fe model: the tip-relieved pair's open flank pair closes under load in ccx and takes its share", "[fe_model][ccx]") {
+  // psi = -5 deg: unloaded 2.80 um open, less than the pairs' elastic approach (about 7 um in
+  // double contact): under load both pairs carry, and the torque balances over both.
+  Model_options o;
+  o.refine = false;
+  o.smooth = false;
+  o.open_contact_gap = 0.02;
+  const Fe_model m = make_pair_model(tip_relief_at(-5.0), o);
+  REQUIRE(m.contact.contacts.size() == 2);
+  const std::size_t open = m.contact_gap[0] > m.contact_gap[1] ? 0 : 1;
+  CHECK_THAT(m.contact_gap[open], WithinAbs(relief_gap(-5.0), 5e-5));
+  const Fe_results r = solve_with_calculix(m, gq_test::temp_dir("solve_tip_relief_open"));
+  REQUIRE(r.contacts.size() == 2);
+  INFO("shares " << r.contacts[0].share << " " << r.contacts[1].share << ", balance " << r.force_balance.relative_error);
+  CHECK(r.contacts[open].normal_force > 0.2 * r.force_balance.normal_load_total);
+  CHECK(r.contacts[open].share < r.contacts[1 - open].share); // the relieved pair carries less
+  CHECK(std::abs(r.force_balance.relative_error) < 0.01);
+  CHECK(std::abs(std::abs(r.torque2) / m.torque - 1.0) < 0.01); // z1 = z2: gear 2 takes T
+}
+
+TEST_CASE("fe model: CalculiX's totals of a contact pair that never closed read as zero force", "[fe_model]") {
+  // model.dat of an open flank pair: force and area 0, centroid and normal NaN (CalculiX 2.20).
+  const std::vector<std::string> dat = {
+      " statistics for slave set G1_T1_CONTACT, master set G2_TM1_CONTACT and time  0.1000000E+01", "",
+      "   total surface force (fx,fy,fz) and moment about the origin (mx,my,mz)", "",
+      "    0.000000E+00  0.000000E+00  0.000000E+00  0.000000E+00  0.000000E+00  0.000000E+00", "",
+      "   center of gravity and mean normal", "",
+      "             NaN           NaN           NaN           NaN           NaN           NaN", "",
+      "   moment about the center of gravity(mx,my,mz)", "", "             NaN           NaN           NaN", "",
+      "   area,  normal force (+ = tension) and shear force (size)", "", "    0.000000E+00           NaN           NaN"};
+  const std::vector<Ccx_contact_force> f = dat_contact_forces(dat);
+  REQUIRE(f.size() == 1);
+  CHECK(f[0].slave == "G1_T1_CONTACT");
+  CHECK(f[0].master == "G2_TM1_CONTACT");
+  CHECK(f[0].force[0] == 0.0);
+  CHECK(f[0].force[1] == 0.0);
+  CHECK(f[0].area == 0.0);
+  CHECK(std::isnan(f[0].centroid[0]));
+  // A block cut short still is an error.
+  CHECK_THROWS_WITH(dat_contact_forces({dat.begin(), dat.begin() + 9}), Catch::Contains("cut short"));
+}

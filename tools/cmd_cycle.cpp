@@ -28,6 +28,10 @@ CLI::App* add_cycle_command(CLI::App& app, Cycle_args& a) {
   c->add_option("--to", a.to, "Gear-1 rotation of the last position, deg");
   c->add_option("--jobs", a.jobs, "Positions solved at the same time")->check(CLI::Range(1, 256));
   c->add_option("--threads", a.threads, "Threads of each ccx run")->check(CLI::Range(1, 256));
+  c->add_option("--open-gap", a.open_gap,
+                 "Flank pairs meshing with an unloaded gap up to this (mm) get contact pairs, open at the start "
+                 "(default: one pair's approach at the whole load and 10 N/(mm um); 0: touching pairs only)")
+      ->check(CLI::Range(0.0, 1e6));
   c->add_option("--ccx", a.ccx, "CalculiX program (name on PATH or path)");
   c->add_flag("--job-contact", a.job_contact,
               "Keep the job's [model] contact_level/contact_radius circle instead of the automatic contact refinement");
@@ -48,6 +52,7 @@ std::string plan_json(const Cycle_args& a) {
                               {"positions", a.positions}, {"threads", a.threads}, {"ccx", a.ccx}, {"job_contact", a.job_contact}};
   j["from"] = a.from ? nlohmann::ordered_json(*a.from) : nlohmann::ordered_json(nullptr);
   j["to"] = a.to ? nlohmann::ordered_json(*a.to) : nlohmann::ordered_json(nullptr);
+  j["open_gap"] = a.open_gap ? nlohmann::ordered_json(*a.open_gap) : nlohmann::ordered_json(nullptr);
   return j.dump(2) + "\n";
 }
 
@@ -67,6 +72,9 @@ Cycle_args from_plan(const Cycle_args& given) {
     a.job_contact = j.at("job_contact").get<bool>();
     if (!j.at("from").is_null()) a.from = j.at("from").get<double>();
     if (!j.at("to").is_null()) a.to = j.at("to").get<double>();
+    // Plans from before open contacts: touching pairs only, as they were planned.
+    a.open_gap = !j.contains("open_gap") ? std::optional<double>(0.0)
+                 : j.at("open_gap").is_null() ? std::nullopt : std::optional<double>(j.at("open_gap").get<double>());
     return a;
   } catch (const nlohmann::json::exception& e) {
     throw Error(path + " is not a plan of gearquad cycle (" + e.what() + "): plan again");
@@ -85,6 +93,7 @@ int cmd_cycle(const Cycle_args& given) {
   o.positions = a.positions;
   o.from_deg = a.from;
   o.to_deg = a.to;
+  o.open_contact_gap = a.open_gap;
   o.jobs = a.jobs;
   o.ccx.program = a.ccx;
   o.ccx.threads = a.threads;

@@ -11,6 +11,7 @@ struct Cycle_args {
   std::string job, dir;
   int positions = 24, jobs = 1, threads = 1;
   std::optional<double> from, to;
+  std::optional<double> open_gap; ///< mm; default: the cycle's own (cycle.h)
   std::string ccx = "ccx";
   bool job_contact = false, quiet = false;
   bool plan = false;           ///< write the decks and task lists only

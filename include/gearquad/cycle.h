@@ -43,6 +43,13 @@ struct Cycle_options {
   /// Read the ccx results a --plan run left in each position's directory (made elsewhere: GNU
   /// parallel, Slurm) instead of running ccx; the planned model.inp must be this position's deck.
   bool collect_only = false;
+  /// Flank pairs that mesh with an unloaded gap up to this (mm along the normal) get contact
+  /// pairs, open at the start (Model_options::open_contact_gap): loaded teeth touch outside
+  /// their unloaded contact, tip relief's gaps close under load. Default: the approach of one
+  /// tooth pair carrying the whole normal load at a stiffness of 10 N/(mm um) for steel (scaled
+  /// with E; below ISO 6336-1's c' of solid spur gears, so above any approach the model shows).
+  /// 0: touching pairs only (the earlier model).
+  std::optional<double> open_contact_gap;
 };
 
 /// The cycle from the geometry alone: positions, section, single-contact limits, unloaded TE.
@@ -63,6 +70,7 @@ struct Cycle_setup {
   double lpstc_radius1 = cycle_nan, hpstc_radius1 = cycle_nan; ///< gear-1 radius of those points, mm
   std::vector<double> te_unloaded_rad; ///< per position, gear 2 angle
   std::vector<int> pairs_unloaded;     ///< tooth pairs touching in the unloaded analysis, per position
+  double open_contact_gap = 0;         ///< mm, Cycle_options::open_contact_gap as used
 };
 
 /// Plans the cycle. Throws Error naming the option or job key when the job is no pair, the range
@@ -73,13 +81,15 @@ Cycle_setup plan_cycle(const Job& job, const Cycle_options& options);
 /// the automatic contact refinement (options.automatic_contact).
 Job position_job(const Job& job, const Cycle_setup& setup, std::size_t i, const Cycle_options& options);
 
-/// The model options a position's job asks for ([model] penalty, friction, overlap, contact_elements).
-Model_options position_model_options(const Job& position_job);
+/// The model options a position's job asks for ([model] penalty, friction, overlap, contact_elements)
+/// and the cycle's open_contact_gap.
+Model_options position_model_options(const Job& position_job, const Cycle_setup& setup);
 
 /// One tooth pair in contact at one position.
 struct Cycle_pair {
   int tooth1 = 0, tooth2 = 0;
   double radius1 = 0, radius2 = 0;  ///< contact point radius on each gear (unloaded), mm
+  double unloaded_gap = 0;          ///< mm along the normal before the load (0: touching; > 0: an open pair)
   double normal_force = 0;          ///< FE, N
   double share = 0;                 ///< F_i / sum F (adds up to 1)
   double torque_share = 0;          ///< F_i lever1_i / T: the part of the torque this pair carries

@@ -9,8 +9,9 @@
 // The rim (bottom rim and the section's outer rim sides) is tied rigidly to a reference node at
 // each centre: x, y fixed at both, rotation free at O1 (where the torque acts, clockwise so that
 // gear 1 drives through its right flanks) and fixed at O2. Contact: the right profiles of the
-// teeth that the tooth contact analysis puts in contact, gear 1's (slave) against gear 2's
-// (master), frictionless unless a coefficient is given.
+// teeth that the tooth contact analysis puts in contact, and of the flank pairs that mesh with
+// a gap of at most Model_options::open_contact_gap (open at the start, closed by the load),
+// gear 1's (slave) against gear 2's (master), frictionless unless a coefficient is given.
 //
 // Dialects differ only in the writer:
 //   rigid rim     Abaqus: *RIGID BODY, REF NODE, TIE NSET; rotation = DOF 6 of the reference node
@@ -51,6 +52,12 @@ struct Model_options {
   /// for the pair's estimated load). 0 = none. [model] contact_level / contact_radius override
   /// the level / the radius; both given: the job's circle only (the earlier behaviour).
   int contact_elements = 12;
+  /// Flank pairs that mesh at the position without touching (unloaded) get their own contact
+  /// pair too, with the gap open at the start, when that gap along the contact normal is at most
+  /// this (mm); they get the contact refinement of a touching pair (the Job overload). Loaded
+  /// teeth touch before and after their unloaded contact, and tip relief opens a gap that the
+  /// load closes. 0: the touching pairs only.
+  double open_contact_gap = 0.0;
 };
 
 /// One gear as the model takes it: its section and a mesh of it in the gear's own frame (gear
@@ -79,7 +86,11 @@ struct Model_body {
 
 struct Fe_model {
   std::array<Model_body, 2> body;
-  Contact_result contact;          ///< at the analysed position (before the overlap turn)
+  /// At the analysed position (before the overlap turn): every tooth pair with a contact pair in
+  /// the deck, the touching ones and the open ones (Model_options::open_contact_gap).
+  Contact_result contact;
+  /// Per contact.contacts: its unloaded gap along the normal, mm (0: touching; > 0: open at the start).
+  std::vector<double> contact_gap;
   double youngs_modulus = 0, poisson_ratio = 0, facewidth = 0;
   double torque = 0;               ///< N mm, magnitude on gear 1
   /// Instead of the torque: a force on O1 (N) with both rotations fixed and O1 free along the
@@ -115,6 +126,18 @@ struct Model_contact_pair {
 /// The deck's contact pairs, in the order of the first contact of each tooth pair in
 /// model.contact.contacts.
 std::vector<Model_contact_pair> model_contact_pairs(const Fe_model& model);
+
+/// The flank pairs that mesh at the position of `touching` (a tooth contact analysis of the same
+/// teeth) but do not touch, with an unloaded gap along the contact normal of at most `max_gap`
+/// mm, at their closest approach (the contact analysis' point), teeth of both sections only;
+/// sorted by gear 1's tooth. Empty for max_gap <= 0.
+std::vector<Pair_contact> open_flank_contacts(const Section& gear1, const Section& gear2, double centre_distance,
+                                              const Contact_result& touching, double max_gap);
+
+/// The unloaded gap of a flank pair at a contact point of a contact analysis: gear 2's flank
+/// behind gear 1's point, along the contact normal, mm (0 for the binding pairs).
+double flank_gap(const Tooth& gear1, const Tooth& gear2, double centre_distance, const Contact_result& c,
+                 const Contact_point& p);
 
 /// Node numbers of the reference nodes and per-body offsets, as write_inp numbers them.
 struct Model_numbering {

@@ -21,6 +21,7 @@ double get(const Json& j, const char* k) {
 
 Json pair_json(const Cycle_pair& p) {
   return {{"tooth1", p.tooth1}, {"tooth2", p.tooth2}, {"radius1_mm", p.radius1}, {"radius2_mm", p.radius2},
+          {"unloaded_gap_um", 1000.0 * p.unloaded_gap},
           {"normal_force_N", p.normal_force}, {"share", p.share}, {"torque_share", p.torque_share},
           {"p_max_MPa", p.p_max}, {"hertz_p_max_MPa", num(p.hertz_p_max)}, {"contact_width_mm", p.contact_width},
           {"elements_across_width", p.elements_across},
@@ -34,6 +35,7 @@ Cycle_pair pair_from(const Json& j) {
   p.tooth2 = j.at("tooth2").get<int>();
   p.radius1 = get(j, "radius1_mm");
   p.radius2 = get(j, "radius2_mm");
+  p.unloaded_gap = j.contains("unloaded_gap_um") ? get(j, "unloaded_gap_um") / 1000.0 : 0.0;
   p.normal_force = get(j, "normal_force_N");
   p.share = get(j, "share");
   p.torque_share = get(j, "torque_share");
@@ -127,6 +129,7 @@ std::string cycle_json(const Cycle_result& r, const std::string& job_path) {
                 {"contact_end_rotation1_deg", s.contact_end_rotation1 * 180.0 / pi},
                 {"single_contact_begin_roll_deg", s.single_begin_deg}, {"single_contact_end_roll_deg", s.single_end_deg},
                 {"lpstc_radius1_mm", num(s.lpstc_radius1)}, {"hpstc_radius1_mm", num(s.hpstc_radius1)},
+                {"open_contact_gap_mm", s.open_contact_gap},
                 {"te_sign", "gear 2's lag behind its rigid kinematic position (positive: behind)"}};
   const Iso6336_stiffness& iso = r.iso;
   Json iso_j = {{"method", "ISO 6336-1 method B, solid bodies (C_R = 1), C_M = 0.8"},

@@ -75,6 +75,16 @@ Cycle_setup plan_cycle(const Job& job, const Cycle_options& o) {
   s.contact_ratio = D.contact_ratio;
   s.contact_start_rotation1 = D.contact_start_rotation1;
   s.contact_end_rotation1 = D.contact_end_rotation1;
+  if (o.open_contact_gap && !(*o.open_contact_gap >= 0.0 && *o.open_contact_gap < 0.5 * job.centre_distance))
+    throw Error("cycle: --open-gap must be 0 (touching pairs only) or a positive gap in mm, well below the centre distance");
+  if (o.open_contact_gap) {
+    s.open_contact_gap = *o.open_contact_gap;
+  } else if (!pa.contacts.empty() && pa.contacts.front().lever1 > 0) {
+    // One pair at the whole normal load T / lever1 at 10 N/(mm um) for steel (210 GPa).
+    const double c_low = 10.0 * job.youngs_modulus / 210000.0;                         // N/(mm um)
+    const double load = job.torque * 1000.0 / pa.contacts.front().lever1 / job.gears[0].facewidth; // N/mm
+    s.open_contact_gap = load / c_low / 1000.0;                                          // mm
+  }
   s.rotations = position_rotations(o, s.rotation_pitch_point, s.pitch1);
   for (double r : s.rotations) s.roll_deg.push_back(deg(s.rotation_pitch_point - r));
   s.step_deg = s.rotations.size() > 1 ? std::abs(s.roll_deg[1] - s.roll_deg[0]) : 0.0;
@@ -118,8 +128,9 @@ Cycle_setup plan_cycle(const Job& job, const Cycle_options& o) {
   return s;
 }
 
-Model_options position_model_options(const Job& pj) {
+Model_options position_model_options(const Job& pj, const Cycle_setup& s) {
   Model_options mo;
+  mo.open_contact_gap = s.open_contact_gap;
   mo.penalty = pj.model.penalty;
   mo.friction = pj.model.friction;
   mo.overlap = pj.model.overlap;

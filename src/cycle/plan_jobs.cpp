@@ -30,7 +30,7 @@ Cycle_setup write_cycle_plan(const Job& job, const Cycle_options& o, const std::
   const std::string env = "OMP_NUM_THREADS=" + std::to_string(o.ccx.threads) + " CCX_NPROC_EQUATION_SOLVER=" + std::to_string(o.ccx.threads);
   for (std::size_t i = 0; i < s.rotations.size(); ++i) {
     const Job pj = position_job(job, s, i, o);
-    const Model_options mo = position_model_options(pj);
+    const Model_options mo = position_model_options(pj, s);
     const std::string pd = abs + "/" + cycle_position_dir(i);
     std::filesystem::create_directories(pd, ec);
     if (ec) throw Error("cannot create '" + pd + "': " + ec.message());
@@ -39,11 +39,11 @@ Cycle_setup write_cycle_plan(const Job& job, const Cycle_options& o, const std::
   }
   const std::string parallel =
       "#!/usr/bin/env bash\n# The cycle's positions with GNU parallel, e.g. bash run_parallel.sh -j 2, or over machines\n"
-      "# that share this directory: bash run_parallel.sh --sshloginfile nodes.txt. Then gearquad cycle JOB -o DIR --collect.\n"
+      "# that share this directory: bash run_parallel.sh --sshloginfile nodes.txt. Then gearquad cycle --collect DIR.\n"
       "set -eu\ncd " + quoted(abs) + "\nexec parallel --joblog parallel.log \"$@\" < tasks.txt\n";
   const std::string sbatch =
       "#!/usr/bin/env bash\n# The cycle's positions as a Slurm array job: sbatch cycle.sbatch (the directory must be on a shared\n"
-      "# file system). Then gearquad cycle JOB -o DIR --collect.\n#SBATCH --job-name=gearquad-cycle\n#SBATCH --array=0-" +
+      "# file system). Then gearquad cycle --collect DIR.\n#SBATCH --job-name=gearquad-cycle\n#SBATCH --array=0-" +
       std::to_string(s.rotations.size() - 1) + "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=" + std::to_string(o.ccx.threads) +
       "\n# (Slurm reads #SBATCH lines without a shell: the log goes to slurm-%A_%a.out where sbatch runs.)\nset -eu\nline=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
       quoted(abs + "/tasks.txt") + ")\nbash -c \"$line\"\n";

@@ -53,6 +53,7 @@ Cycle_pair pair_figures(const Fe_model& fm, const Fe_results& res, std::size_t k
   p.tooth2 = c.tooth2;
   p.radius1 = c.radius1;
   p.radius2 = c.radius2;
+  p.unloaded_gap = k < fm.contact_gap.size() ? fm.contact_gap[k] : 0.0;
   p.normal_force = c.normal_force;
   p.share = c.share;
   p.torque_share = c.normal_force * c.lever1 / fm.torque;
@@ -143,7 +144,7 @@ Cycle_position run_cycle_position(const Job& job, const Cycle_setup& s, std::siz
   P.rotation1 = s.rotations.at(i);
   P.roll_deg = s.roll_deg.at(i);
   const Job pj = position_job(job, s, i, o);
-  const Model_options mo = position_model_options(pj);
+  const Model_options mo = position_model_options(pj, s);
   auto t = Clock::now();
   const Fe_model fm = make_pair_model(pj, mo);
   const std::string hash = deck_hash(write_inp(fm, Dialect::calculix));

@@ -228,12 +228,20 @@ std::vector<Ccx_contact_force> dat_contact_forces(const std::vector<std::string>
     // The next four lines of numbers: force and moment; centroid and mean normal; moment about
     // the centroid; area, normal and shear force.
     std::vector<std::vector<double>> rows;
+    // A pair with no active contact (open flanks) has zero force and area and NaN centroid and
+    // normal: strtod reads "NaN", istream does not.
     for (std::size_t k = i + 1; k < lines.size() && rows.size() < 4; ++k) {
       std::istringstream ss(lines[k]);
       std::vector<double> v;
-      double x;
-      while (ss >> x) v.push_back(x);
-      if (!v.empty() && ss.eof()) rows.push_back(v);
+      std::string tok;
+      bool numbers = true;
+      while (numbers && ss >> tok) {
+        char* end = nullptr;
+        const double x = std::strtod(tok.c_str(), &end);
+        numbers = end && *end == '\0' && end != tok.c_str();
+        if (numbers) v.push_back(x);
+      }
+      if (!v.empty() && numbers) rows.push_back(v);
     }
     if (rows.size() < 4 || rows[0].size() != 6 || rows[1].size() != 6 || rows[3].size() != 3)
       throw Error("CalculiX .dat: the contact force block at line " + std::to_string(i + 1) + " is cut short");
