@@ -153,7 +153,8 @@ Cycle_result run_cycle(const Job& job, const Cycle_options& options, const std::
                        const std::function<void(const Cycle_position&, std::size_t done, std::size_t total)>& report = {});
 
 /// Cycle outputs. Figures over the positions that solved:
-/// peak-to-peak loaded TE, single-contact (largest) and mean mesh stiffness over one pitch.
+/// peak-to-peak loaded TE, single-contact (largest over the positions where one pair carries the
+/// load) and mean mesh stiffness over one pitch.
 struct Cycle_summary {
   double te_loaded_ptp_urad = cycle_nan, te_loaded_ptp_um = cycle_nan, te_unloaded_ptp_um = cycle_nan;
   double te_loaded_mean_um = cycle_nan;

@@ -72,7 +72,10 @@ Cycle_summary summarise_cycle(const Cycle_result& r) {
   double sum = 0;
   for (const Cycle_position* p : ok) {
     sum += p->te_loaded_um;
-    if (r.setup.pairs_unloaded.at(p->index) == 1)
+    // Single contact as loaded: one pair carries (an open pair that never closed has force 0;
+    // the unloaded count would take loaded teeth's early contact and tip relief's gaps for single).
+    const auto loaded = std::count_if(p->pairs.begin(), p->pairs.end(), [](const Cycle_pair& q) { return q.normal_force > 0; });
+    if (loaded == 1)
       s.stiffness_single = std::isnan(s.stiffness_single) ? p->mesh_stiffness : std::max(s.stiffness_single, p->mesh_stiffness);
     s.max_torque_balance_error = std::max(s.max_torque_balance_error, std::abs(p->torque_balance_error));
     double shares = 0;
