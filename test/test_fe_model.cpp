@@ -351,9 +351,11 @@ TEST_CASE("fe model: the tip-relieved pair's open flank pair gets its contact pa
 
 TEST_CASE("fe model: the tip-relieved pair's open flank pair closes under load in ccx and takes its share", "[fe_model][ccx]") {
   // psi = -5 deg: unloaded 2.80 um open, less than the pairs' elastic approach (about 7 um in
-  // double contact): under load both pairs carry, and the torque balances over both.
+  // double contact): under load both pairs carry, and the torque balances over both. Refined at
+  // both contacts (6 elements across, no smoothing): on the base mesh the flank chords stand off
+  // the curve by more than the initial overlap and no contact closes.
   Model_options o;
-  o.refine = false;
+  o.contact_elements = 6;
   o.smooth = false;
   o.open_contact_gap = 0.02;
   const Fe_model m = make_pair_model(tip_relief_at(-5.0), o);
