@@ -234,13 +234,18 @@ Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_pro
   detail::Side_work bases(progress, [&](const Stage_progress& p) {
     for (int g = 0; g < 2; ++g) base[g] = run_base_mesh(job, teeth[g], with_progress(ro[g], p));
   });
-  const Pair_analysis pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
+  Pair_analysis pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
   std::optional<Contact_result> contact = Contact_result{pair.rotation1, pair.rotation2, {}};
   for (const Pair_contact& pc : pair.contacts) contact->contacts.push_back(pc.point);
   if (contact->contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
   bases.join();
   const std::array<Run_options, 2> bare = ro;
   for (int g = 0; g < 2; ++g) ro[g] = with_progress(ro[g], progress);
+  // Flank pairs open at the start within o.open_contact_gap: contacts of the model, refined as the touching ones.
+  for (const Pair_contact& pc : open_flank_contacts(base[0].section, base[1].section, job.centre_distance, *contact, o.open_contact_gap)) {
+    pair.contacts.push_back(pc);
+    contact->contacts.push_back(pc.point);
+  }
   // The model's own contact refinement goes on top of the job's areas: the job's circle at Q when
   // [model] gives both contact_level and contact_radius, else the automatic one at every contact.
   Pair_analysis pair_out = pair;
