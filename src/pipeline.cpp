@@ -98,6 +98,11 @@ std::vector<Contact_refinement> contact_refinement(const Job& job, const std::ar
       }
       cr.level[g] = level;
     }
+    // Gear 2 carries the master surface, whose straight faces set the pressure error (the slave's
+    // size barely matters, issue 10's measurements): it is made no coarser than gear 1 there.
+    if (job.model.contact_level <= 0)
+      while (cr.level[1] < max_level && cr.base_size[1] / std::ldexp(1.0, cr.level[1]) > cr.base_size[0] / std::ldexp(1.0, cr.level[0]))
+        ++cr.level[1];
     out.push_back(cr);
   }
   return out;

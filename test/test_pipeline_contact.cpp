@@ -3,9 +3,14 @@
 #include "test_common.h"
 
 #include "gearquad/error.h"
+#include "gearquad/fe_model.h"
+#include "gearquad/job.h"
+#include "gearquad/mesh.h"
 #include "gearquad/pipeline.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace gearquad;
 using Catch::Matchers::WithinRel;
@@ -45,4 +50,43 @@ TEST_CASE("contact rule: conforming flanks, no width and no elements are errors 
   CHECK_THROWS_WITH(contact_element_size(0.1, 1 / 10.0, -1 / 5.0, 12), Catch::Contains("conforming"));
   CHECK_THROWS_WITH(contact_element_size(0.0, 1 / 10.0, 1 / 10.0, 12), Catch::Contains("half-width"));
   CHECK_THROWS_WITH(contact_element_size(0.1, 1 / 10.0, 1 / 10.0, 0), Catch::Contains("contact_elements"));
+}
+
+namespace {
+// The refined mesh's flank spacing at parameter t of tooth k's right profile (as the contact
+// refinement measures the base mesh).
+double refined_flank_spacing(const Mesh& mesh, int tooth, double t) {
+  const Gear_maps M = *find_gear_maps(mesh);
+  std::vector<std::pair<double, Vec2>> nodes;
+  for (Vertex_index v : mesh.vertices()) {
+    const Boundary_param b = M.boundary[v];
+    if (b.curve == static_cast<int>(Boundary_curve::right_profile) && b.tooth == tooth)
+      nodes.push_back({b.t, {mesh.point(v).x(), mesh.point(v).y()}});
+  }
+  std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 1; i < nodes.size(); ++i)
+    if (nodes[i - 1].first <= t && t <= nodes[i].first) return norm(nodes[i].second - nodes[i - 1].second);
+  return 0.0;
+}
+} // namespace
+
+TEST_CASE("contact rule: gear 2's flank (the master surface) is no coarser than gear 1's at every contact", "[contact_rule]") {
+  // Pairs whose base meshes have different flank spacings at the contact; before the rule
+  // testrig_shifted's gear 2 was a level coarser than gear 1 there (+2.4 % against Hertz).
+  for (const char* name : {"/pairs/testrig_shifted.toml", "/pairs/undercut_pinion.toml", "/pairs/small_pinion_z8.toml",
+                           "/pairs/asymmetric_35_20.toml"}) {
+    INFO(name);
+    const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + name);
+    Model_options o;
+    o.contact_elements = 12;
+    const Fe_model m = make_pair_model(job, o);
+    REQUIRE(!m.contact.contacts.empty());
+    for (const Contact_point& c : m.contact.contacts) {
+      const double h1 = refined_flank_spacing(m.body[0].mesh, c.tooth1, c.t1);
+      const double h2 = refined_flank_spacing(m.body[1].mesh, c.tooth2, c.t2);
+      REQUIRE(h1 > 0);
+      REQUIRE(h2 > 0);
+      CHECK(h2 <= h1 * 1.05); // same level spacing up to the flank's own grading
+    }
+  }
 }
