@@ -2,6 +2,7 @@
 #include "gearquad/error.h"
 
 #include <atomic>
+#include <mutex>
 #include <cerrno>
 #include <csignal>
 #include <algorithm>
@@ -59,7 +60,8 @@ namespace {
 // Temporary files in progress, for the signal handler (fixed slots: async-signal-safe).
 constexpr int slots = 64;
 char temp_paths[slots][4096];
-std::atomic<bool> temp_used[slots];
+std::atomic<bool> temp_used[slots];    // the path is complete: the handler may unlink it
+std::atomic<bool> temp_claimed[slots]; // the slot belongs to a writer (several threads write files)
 
 void on_signal(int sig) {
   for (int i = 0; i < slots; ++i)
@@ -69,19 +71,19 @@ void on_signal(int sig) {
 }
 
 void install_handlers() {
-  static bool done = false;
-  if (done) return;
-  done = true;
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
-    struct sigaction old{};
-    if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) std::signal(sig, on_signal);
-  }
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old{};
+      if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) std::signal(sig, on_signal);
+    }
+  });
 }
 
 int register_temp(const std::string& p) {
   if (p.size() >= sizeof temp_paths[0]) return -1;
   for (int i = 0; i < slots; ++i)
-    if (!temp_used[i].load()) {
+    if (!temp_claimed[i].exchange(true)) {
       std::memcpy(temp_paths[i], p.c_str(), p.size() + 1);
       temp_used[i].store(true);
       return i;
@@ -90,7 +92,9 @@ int register_temp(const std::string& p) {
 }
 
 void unregister_temp(int slot) {
-  if (slot >= 0) temp_used[slot].store(false);
+  if (slot < 0) return;
+  temp_used[slot].store(false);
+  temp_claimed[slot].store(false);
 }
 
 std::string errno_text() { return std::strerror(errno); }

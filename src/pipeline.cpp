@@ -18,7 +18,9 @@ double contact_element_size(double half_width, double curvature1, double curvatu
     throw Error("contact_element_size: give a positive Hertz half-width and contact_elements (got " +
                 std::to_string(half_width) + " mm, " + std::to_string(contact_elements) + ")");
   const double k = curvature1 + curvature2, k_max = std::max(std::abs(curvature1), std::abs(curvature2));
-  if (!(k > 0)) throw Error("contact_element_size: conforming flanks (curvature sum <= 0) have no Hertz width");
+  if (!(k > 0))
+    throw Error("contact_element_size: conforming flanks (curvatures " + std::to_string(curvature1) + " and " +
+                std::to_string(curvature2) + " 1/mm, sum <= 0) have no Hertz width");
   // Straight element faces on a flank of radius R miss it by up to h^2 / (8 R); against the
   // contact's own gap x^2 / (2 R_eff) that ripples the pressure by about pi R_eff / (4 n R) of p0
   // (n = 2 b / h). Equal convex flanks (R_eff / R = 1/2) are the reference: n is scaled by
@@ -103,6 +105,8 @@ std::vector<Contact_refinement> contact_refinement(const Job& job, const std::ar
     if (job.model.contact_level <= 0)
       while (cr.level[1] < max_level && cr.base_size[1] / std::ldexp(1.0, cr.level[1]) > cr.base_size[0] / std::ldexp(1.0, cr.level[0]))
         ++cr.level[1];
+    if (cr.level[1] == max_level && cr.base_size[1] / std::ldexp(1.0, cr.level[1]) > cr.base_size[0] / std::ldexp(1.0, cr.level[0]))
+      cr.capped = true;
     out.push_back(cr);
   }
   return out;

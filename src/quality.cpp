@@ -160,7 +160,7 @@ Quality_summary compute_quality(Mesh& m) {
   };
   const std::size_t n = faces.size(), half = n / 2;
   if (n >= 50000 && detail::Side_work::parallel()) {
-    std::thread second([&] { measure(half, n); });
+    detail::Side_work second({}, [&](const Stage_progress&) { measure(half, n); });
     measure(0, half);
     second.join();
   } else {

@@ -273,14 +273,14 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
       }
       secs_msh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     });
-    const auto tv = P.begin("writing mesh.vtu");
     try {
+      const auto tv = P.begin("writing mesh.vtu");
       write_vtu(sv, mesh, enc);
+      timing["write_vtu"] = P.done(tv, "wrote mesh.vtu", megabytes(sv.position()) + ", " + vtu_format);
     } catch (...) {
       msh_thread.join();
       throw;
     }
-    timing["write_vtu"] = P.done(tv, "wrote mesh.vtu", megabytes(sv.position()) + ", " + vtu_format);
     msh_thread.join();
     if (msh_error) std::rethrow_exception(msh_error);
     P.line("wrote mesh.msh", secs_msh, megabytes(sm.position()) + ", " + msh_format);

@@ -76,7 +76,9 @@ Cycle_setup plan_cycle(const Job& job, const Cycle_options& o) {
   s.contact_start_rotation1 = D.contact_start_rotation1;
   s.contact_end_rotation1 = D.contact_end_rotation1;
   if (o.open_contact_gap && !(*o.open_contact_gap >= 0.0 && *o.open_contact_gap < 0.5 * job.centre_distance))
-    throw Error("cycle: --open-gap must be 0 (touching pairs only) or a positive gap in mm, well below the centre distance");
+    throw Error("cycle: the open-contact gap (--open-gap, or plan.json's open_contact_gap) is " +
+                std::to_string(*o.open_contact_gap) + " mm; give 0 (touching pairs only) or a gap in mm below half the centre distance (" +
+                std::to_string(0.5 * job.centre_distance) + " mm)");
   if (o.open_contact_gap) {
     s.open_contact_gap = *o.open_contact_gap;
   } else if (!pa.contacts.empty() && pa.contacts.front().lever1 > 0) {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -28,8 +29,15 @@ public:
         error_ = std::current_exception();
       }
     };
-    if (parallel()) thread_ = std::thread(std::move(run));
-    else run();
+    if (parallel()) {
+      try {
+        thread_ = std::thread(run);
+        return;
+      } catch (const std::system_error&) {
+        // No thread to be had (many cycle workers at once): the work runs here instead.
+      }
+    }
+    run();
   }
   Side_work(const Side_work&) = delete;
   Side_work& operator=(const Side_work&) = delete;

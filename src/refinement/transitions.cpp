@@ -270,7 +270,10 @@ std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choi
     // Upgrades can keep making conflicts (template 2 splits the edges of coarser neighbours); past
     // 64 passes the rest go on without them and the shape floor check reports what is left.
     const bool upgrades_on = pass < 64;
-    if (!upgrades_on) upgraded.assign(upgraded.size(), 0);
+    if (!upgrades_on && report.templates_upgraded > 0) {
+      upgraded.assign(upgraded.size(), 0); // the earlier upgrades are dropped: the report says none
+      report.templates_upgraded = 0;
+    }
     Transition_pass frontier_pass(r, choice, conflicts, in_conflict, upgraded, fits_memo, upgrades_on);
     for (int lvl = 0; lvl < max_level; ++lvl)
       if (!by_level[lvl].empty()) frontier_pass.run(by_level[lvl]);
