@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace gearquad {
 namespace {
@@ -52,10 +53,24 @@ bool is_fillet(int c) { return c == 1 || c == 2 || c == 7 || c == 8; }
 // A fillet crossing an auxiliary line: the undercut fillets come so close below the tooth that
 // no patch fits between them (the tooth's neck; measured as the fillets' smallest half-widths
 // from the axis Y_L, negative where a fillet passes beyond it).
-std::string pinched_message(const Tooth& t, const std::string& where) {
+// The fillets' smallest half-widths from the tooth axis (left, right): the neck below the tooth.
+std::pair<double, double> neck_half_widths(const Tooth& t) {
   double left = 1e300, right = 1e300;
   for (const Vec2& p : t.curve(BC::left_fillet).polyline(256)) left = std::min(left, -p.x);
   for (const Vec2& p : t.curve(BC::right_fillet).polyline(256)) right = std::min(right, p.x);
+  return {left, right};
+}
+
+// A neck below 0.15 module (a tooth from points: 1/15 of its height, the same for a standard
+// tooth) is what robustness_sweep.py confirms as pinched; a wider one is not the reason.
+bool is_pinched(const Tooth& t) {
+  const auto [left, right] = neck_half_widths(t);
+  const double limit = t.module > 0 ? 0.15 * t.module : (t.tip_radius - t.root_radius) / 15.0;
+  return left + right < limit;
+}
+
+std::string pinched_message(const Tooth& t, const std::string& where) {
+  const auto [left, right] = neck_half_widths(t);
   char b[160];
   std::snprintf(b, sizeof b, "%.4g mm (the fillets' smallest half-widths from the tooth axis %.4g + %.4g mm)",
                 left + right, left, right);
@@ -178,7 +193,7 @@ Decomposition decompose_tooth(const Tooth& t) {
           }
           const std::string where = "curve c" + std::to_string(a) + " crosses curve c" + std::to_string(b) + " (near " +
                                     std::to_string(poly[a][i].x) + ", " + std::to_string(poly[a][i].y) + ")";
-          if (is_fillet(a) || is_fillet(b)) throw Error(pinched_message(t, where));
+          if ((is_fillet(a) || is_fillet(b)) && is_pinched(t)) throw Error(pinched_message(t, where));
           throw Error("decomposition: " + where + "; the auxiliary points Q9-Q16 do not split this tooth into valid patches");
         }
       }
