@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 
@@ -59,6 +61,14 @@ inline std::string temp_dir(const std::string& name) {
 
 inline double angle_between(const gearquad::Vec2& a, const gearquad::Vec2& b) {
   return std::abs(std::atan2(gearquad::cross(a, b), gearquad::dot(a, b)));
+}
+
+// The whole file as bytes ("" when it cannot be read).
+inline std::string file_contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 } // namespace gq_test

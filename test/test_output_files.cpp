@@ -14,14 +14,6 @@
 
 using namespace gearquad;
 
-namespace {
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-} // namespace
 
 TEST_CASE("output files: a symbolic link is written through, not replaced", "[outputs]") {
   namespace fs = std::filesystem;
@@ -31,12 +23,12 @@ TEST_CASE("output files: a symbolic link is written through, not replaced", "[ou
   fs::create_symlink("real/mesh.vtu", dir / "link.vtu");
   write_file_atomic((dir / "link.vtu").string(), "new content");
   CHECK(fs::is_symlink(dir / "link.vtu"));
-  CHECK(read((dir / "real" / "mesh.vtu").string()) == "new content");
+  CHECK(gq_test::file_contents((dir / "real" / "mesh.vtu").string()) == "new content");
   // A dangling link: the file it names is created.
   fs::create_symlink("real/made.csv", dir / "dangling.csv");
   write_file_atomic((dir / "dangling.csv").string(), "x");
   CHECK(fs::is_symlink(dir / "dangling.csv"));
-  CHECK(read((dir / "real" / "made.csv").string()) == "x");
+  CHECK(gq_test::file_contents((dir / "real" / "made.csv").string()) == "x");
   for (const auto& e : fs::directory_iterator(dir / "real")) CHECK(e.path().string().find(".tmp") == std::string::npos);
 }
 
@@ -46,7 +38,7 @@ TEST_CASE("output files: a FIFO and a device are written in place, not replaced"
   const std::string fifo = (dir / "pipe").string();
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
   std::string got;
-  std::thread reader([&] { got = read(fifo); });
+  std::thread reader([&] { got = gq_test::file_contents(fifo); });
   {
     // Two files of one command: the regular one moved into place, then the FIFO written; a
     // patch of bytes already written reaches the FIFO too.
@@ -61,7 +53,7 @@ TEST_CASE("output files: a FIFO and a device are written in place, not replaced"
   CHECK(fs::is_fifo(fifo));
   REQUIRE(got.size() == (3u << 20));
   CHECK(got.compare(0, 5, "HEADx") == 0);
-  CHECK(read((dir / "a.txt").string()) == "regular");
+  CHECK(gq_test::file_contents((dir / "a.txt").string()) == "regular");
   // /dev/null stays the device.
   write_file_atomic("/dev/null", "nothing");
   struct stat st{};
@@ -84,7 +76,7 @@ TEST_CASE("output files: /dev/fd/N is written through the descriptor, at its off
   write_file_atomic("/dev/fd/" + std::to_string(fd), "csv|");
   REQUIRE(::write(fd, "after", 5) == 5);
   ::close(fd);
-  CHECK(read(file) == "before|csv|after");
+  CHECK(gq_test::file_contents(file) == "before|csv|after");
   struct stat now{};
   REQUIRE(::stat(file.c_str(), &now) == 0);
   CHECK(now.st_ino == before.st_ino);

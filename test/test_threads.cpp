@@ -37,12 +37,6 @@ std::string error_of(const Job& job, const Model_options& o, bool one) {
     }
   });
 }
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 } // namespace
 
 TEST_CASE("threads: a pair model on two threads equals the one-thread model, deck, meshes and warnings", "[threads]") {
@@ -104,9 +98,9 @@ TEST_CASE("output files: open_also writes several files at once, all finished an
     CHECK(out.sizes()[1].second == b.size());
     CHECK(out.sizes()[2].second == 1);
   }
-  CHECK(read((dir / "a.bin").string()) == a);
-  CHECK(read((dir / "b.bin").string()) == b);
-  CHECK(read((dir / "c.txt").string()) == "c");
+  CHECK(gq_test::file_contents((dir / "a.bin").string()) == a);
+  CHECK(gq_test::file_contents((dir / "b.bin").string()) == b);
+  CHECK(gq_test::file_contents((dir / "c.txt").string()) == "c");
   for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().string().find(".tmp") == std::string::npos);
 }
 

@@ -85,12 +85,6 @@ int files_in(const std::string& dir) {
   for (auto& e : std::filesystem::directory_iterator(dir)) { (void)e; ++n; }
   return n;
 }
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
 } // namespace
 
 TEST_CASE("writers: binary and ASCII .vtu/.msh read back to the same nodes and quads", "[writers]") {
@@ -131,7 +125,7 @@ TEST_CASE("writers: binary and ASCII .vtu/.msh read back to the same nodes and q
   for (Vertex_index v : bm.mesh.vertices()) { exact &= ref.nodes[i].x == bm.mesh.point(v).x() && ref.nodes[i].y == bm.mesh.point(v).y(); ++i; }
   CHECK(exact);
   // Headers as VTK and gmsh expect them.
-  const std::string raw = slurp(dir + "/raw.vtu"), bin = slurp(dir + "/binary.msh");
+  const std::string raw = gq_test::file_contents(dir + "/raw.vtu"), bin = gq_test::file_contents(dir + "/binary.msh");
   CHECK(raw.find("header_type=\"UInt64\"") != std::string::npos);
   CHECK(raw.find("<AppendedData encoding=\"raw\">\n_") != std::string::npos);
   CHECK(raw.find("compressor") == std::string::npos);
@@ -141,14 +135,14 @@ TEST_CASE("writers: binary and ASCII .vtu/.msh read back to the same nodes and q
   CHECK(one == 1);
   CHECK(bin.find("\"tooth0.right_fillet\"") != std::string::npos);
   if (zlib_available()) {
-    const std::string z = slurp(dir + "/zlib.vtu");
+    const std::string z = gq_test::file_contents(dir + "/zlib.vtu");
     CHECK(z.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos);
     CHECK(z.size() < raw.size());
   }
   // The string versions hold the same bytes as the streamed files.
   CHECK(mesh_vtu(bm.mesh, Vtu_encoding::raw) == raw);
   CHECK(mesh_msh(bm.mesh, true) == bin);
-  CHECK(mesh_vtu(bm.mesh) == slurp(dir + "/ascii.vtu"));
+  CHECK(mesh_vtu(bm.mesh) == gq_test::file_contents(dir + "/ascii.vtu"));
 }
 
 TEST_CASE("writers: binary readers reject damaged files with the file's name", "[writers]") {
@@ -172,8 +166,8 @@ TEST_CASE("writers: outputs are replaced together, only on success", "[writers]"
     CHECK(files_in(dir) == 4);
   }
   CHECK(files_in(dir) == 2);
-  CHECK(slurp(dir + "/a.txt") == "old a");
-  CHECK(slurp(dir + "/b.txt") == "old b");
+  CHECK(gq_test::file_contents(dir + "/a.txt") == "old a");
+  CHECK(gq_test::file_contents(dir + "/b.txt") == "old b");
   // A directory in the way of one target fails the set before anything is moved.
   std::filesystem::create_directory(dir + "/c.txt");
   {
@@ -182,7 +176,7 @@ TEST_CASE("writers: outputs are replaced together, only on success", "[writers]"
     out.open(dir + "/c.txt").write(std::string("c"));
     CHECK_THROWS_WITH(out.commit(), Catch::Contains("c.txt") && Catch::Contains("directory"));
   }
-  CHECK(slurp(dir + "/a.txt") == "old a");
+  CHECK(gq_test::file_contents(dir + "/a.txt") == "old a");
   CHECK(files_in(dir) == 3);
   std::filesystem::remove(dir + "/c.txt");
   {
@@ -197,8 +191,8 @@ TEST_CASE("writers: outputs are replaced together, only on success", "[writers]"
     REQUIRE(out.sizes().size() == 2);
     CHECK(out.sizes()[1].second == (2u << 20) + 4);
   }
-  CHECK(slurp(dir + "/a.txt") == "new a");
-  const std::string b = slurp(dir + "/b.txt");
+  CHECK(gq_test::file_contents(dir + "/a.txt") == "new a");
+  const std::string b = gq_test::file_contents(dir + "/b.txt");
   CHECK(b.substr(0, 4) == "xYZx");
   CHECK(b.substr(b.size() - 4) == "taIL");
   CHECK(files_in(dir) == 2);
