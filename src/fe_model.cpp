@@ -88,17 +88,7 @@ std::vector<Pair_contact> open_flank_contacts(const Section& s1, const Section& 
     if (known || !has_tooth(s1, cp.tooth1) || !has_tooth(s2, cp.tooth2)) continue;
     const double gap = flank_gap(g1, g2, a, touching, cp);
     if (!(gap <= max_gap)) continue;
-    Pair_contact pc;
-    pc.point = cp;
-    const double d = 1e-9;
-    pc.on_profiles = cp.t1 > d && cp.t1 < 1 - d && cp.t2 > d && cp.t2 < 1 - d;
-    pc.curvature1 = flank_signed_curvature(g1, Boundary_curve::right_profile, cp.t1);
-    pc.curvature2 = flank_signed_curvature(g2, Boundary_curve::right_profile, cp.t2);
-    const Vec2 n = rotate(g1.curve(Boundary_curve::right_profile).left_normal(cp.t1), touching.rotation1 - cp.tooth1 * 2 * pi / g1.teeth);
-    pc.lever1 = std::abs(cross(cp.world, n));
-    pc.lever2 = std::abs(cross(cp.world - Vec2{0.0, a}, n));
-    pc.pressure_angle_deg = std::acos(std::clamp(pc.lever1 / norm(cp.world), -1.0, 1.0)) * 180.0 / pi;
-    out.push_back(pc);
+    out.push_back(describe_contact(g1, g2, a, touching.rotation1, cp));
   }
   std::sort(out.begin(), out.end(), [](const Pair_contact& x, const Pair_contact& y) { return x.point.tooth1 < y.point.tooth1; });
   return out;

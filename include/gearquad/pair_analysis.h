@@ -95,6 +95,13 @@ struct Pair_analysis {
 Pair_analysis analyse_pair(const Tooth& gear1, const Tooth& gear2, double centre_distance,
                            const Pair_analysis_options& options = {});
 
+/// A contact point `cp` of tooth_contact_analysis at gear-1 rotation `rotation1` (O1 at the
+/// origin, O2 at (0, centre_distance)) as the pair sees it: whether it lies on both profiles,
+/// the signed flank curvatures, the levers about O1 and O2, the pressure angle. analyse_pair,
+/// open_flank_contacts and the FE results describe every contact with it.
+Pair_contact describe_contact(const Tooth& gear1, const Tooth& gear2, double centre_distance, double rotation1,
+                              const Contact_point& cp);
+
 /// Backlash along the coast line of action (mm, negative: interference) at centre distance a
 /// with the drive flanks touching, gear 1 at its pitch-point rotation (or `rotation1` when the
 /// operating pitch circle misses gear 1's profile).

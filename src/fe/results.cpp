@@ -19,6 +19,9 @@ namespace gearquad {
 namespace {
 
 // One contact: gear 1's right-profile nodes of its tooth, pressure, fit, force, element size, Hertz.
+// The model's poses put O1 at the origin and O2 at (0, a) (gear1_pose, gear2_pose).
+double model_centre_distance(const Fe_model& m) { return norm(m.body[1].pose.centre - m.body[0].pose.centre); }
+
 Contact_fe_result contact_result(const Fe_model& m, std::size_t index, const std::map<std::size_t, std::vector<double>>& contact,
                                  const std::vector<std::size_t>& id1, const Gear_maps& M1) {
   const Contact_point& cp = m.contact.contacts[index];
@@ -35,18 +38,12 @@ Contact_fe_result contact_result(const Fe_model& m, std::size_t index, const std
   if (m.pair)
     for (const Pair_contact& q : m.pair->contacts)
       if (q.point.tooth1 == cp.tooth1 && q.point.tooth2 == cp.tooth2) pc = &q;
-  if (pc) {
-    c.curvature1 = pc->curvature1;
-    c.curvature2 = pc->curvature2;
-    c.lever1 = pc->lever1;
-    c.lever2 = pc->lever2;
-  } else {
-    c.curvature1 = flank_signed_curvature(t1, Boundary_curve::right_profile, cp.t1);
-    c.curvature2 = flank_signed_curvature(t2, Boundary_curve::right_profile, cp.t2);
-    const Vec2 n = rotate(t1.curve(Boundary_curve::right_profile).left_normal(cp.t1), m.contact.rotation1 - cp.tooth1 * 2 * pi / t1.teeth);
-    c.lever1 = std::abs(cross(cp.world - m.body[0].pose.centre, n));
-    c.lever2 = std::abs(cross(cp.world - m.body[1].pose.centre, n));
-  }
+  // A model built without the pair analysis describes its contacts itself, the same way.
+  const Pair_contact described = pc ? *pc : describe_contact(t1, t2, model_centre_distance(m), m.contact.rotation1, cp);
+  c.curvature1 = described.curvature1;
+  c.curvature2 = described.curvature2;
+  c.lever1 = described.lever1;
+  c.lever2 = described.lever2;
   const double Lp = t1.curve(Boundary_curve::right_profile).length();
   for (Vertex_index v : m1.vertices()) {
     const Boundary_param b = M1.boundary[v];
@@ -182,13 +179,10 @@ Hertz_result hertz_line_contact(const Fe_model& m) {
   const Tooth& t1 = m.body[0].section.tooth;
   const Tooth& t2 = m.body[1].section.tooth;
   // Signed curvatures (convex > 0, concave < 0): a convex-concave contact is not convex-convex.
-  const double k1 = flank_signed_curvature(t1, Boundary_curve::right_profile, cp.t1);
-  const double k2 = flank_signed_curvature(t2, Boundary_curve::right_profile, cp.t2);
+  const Pair_contact pc = describe_contact(t1, t2, model_centre_distance(m), m.contact.rotation1, cp);
+  const double k1 = pc.curvature1, k2 = pc.curvature2, lever = pc.lever1;
   h.radius1 = signed_curvature_radius(k1);
   h.radius2 = signed_curvature_radius(k2);
-  const Vec2 n = rotate(t1.curve(Boundary_curve::right_profile).left_normal(cp.t1),
-                        m.contact.rotation1 - cp.tooth1 * 2 * pi / t1.teeth);
-  const double lever = std::abs(cross(cp.world - m.body[0].pose.centre, n));
   h.normal_load = m.force_load ? norm(m.force) : m.torque / lever;
   h.load_per_length = h.normal_load / m.facewidth;
   const Elastic_material mat{m.youngs_modulus, m.poisson_ratio};
