@@ -94,8 +94,11 @@ std::vector<Pair_contact> open_flank_contacts(const Section& s1, const Section& 
   return out;
 }
 
-Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result& contact, const Pair_data& data,
-                         const Model_options& o) {
+namespace {
+
+// The phases of make_pair_model.
+
+void check_pair_data(const Pair_data& data, const Model_options& o, const Contact_result& contact) {
   if (!(data.centre_distance > 0.0) || !std::isfinite(data.centre_distance))
     throw Error("the pair's centre distance must be positive (mm)");
   if (!(data.torque > 0.0) || !std::isfinite(data.torque)) throw Error("the pair's torque must be positive (N m on gear 1)");
@@ -107,20 +110,45 @@ Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result&
   if (!(o.overlap >= 0.0) || !std::isfinite(o.overlap)) throw Error("the initial overlap must be zero or positive");
   if (!(o.friction >= 0.0 && o.friction <= 10.0)) throw Error("the friction coefficient must be within 0..10");
   if (contact.contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
-  for (const Pair_gear* g : {&gear1, &gear2}) {
-    const std::string which = g == &gear1 ? "gear 1" : "gear 2";
-    (void)gear_maps(g->mesh, "make_pair_model (" + which + ")");
-    const Validity v = check_mesh(g->mesh);
-    if (v.inverted > 0 || !v.conformal)
-      throw Error("the mesh of " + which + " is invalid (" + std::to_string(v.inverted) + " inverted elements" +
-                  (v.conformal ? "" : ", not conformal") + "): " + v.problem + "; fix the mesh before modelling");
-    // The floor `gearquad mesh` holds at exit 0 holds for the model's meshes too: an element
-    // with almost no area is no element to solve on.
-    const Shape_floor shape = check_shape_floor(g->mesh);
-    if (shape.below)
-      throw Error("the mesh of " + which + ": " + shape.problem +
-                  "; try another mesh.nseg, leave out mesh.counts_per_nseg, or a coarser contact refinement");
+}
+
+void check_model_mesh(const Pair_gear& g, const std::string& which) {
+  (void)gear_maps(g.mesh, "make_pair_model (" + which + ")");
+  const Validity v = check_mesh(g.mesh);
+  if (v.inverted > 0 || !v.conformal)
+    throw Error("the mesh of " + which + " is invalid (" + std::to_string(v.inverted) + " inverted elements" +
+                (v.conformal ? "" : ", not conformal") + "): " + v.problem + "; fix the mesh before modelling");
+  // The floor `gearquad mesh` holds at exit 0 holds for the model's meshes too: an element
+  // with almost no area is no element to solve on.
+  const Shape_floor shape = check_shape_floor(g.mesh);
+  if (shape.below)
+    throw Error("the mesh of " + which + ": " + shape.problem +
+                "; try another mesh.nseg, leave out mesh.counts_per_nseg, or a coarser contact refinement");
+}
+
+// Every tooth pair of the deck (the touching ones and the open ones the caller did not give; the
+// Job overload gives them, for the refinement) in tooth order, with its unloaded gap; returns
+// the binding pair (the smallest gap), which sets the overlap turn.
+std::size_t contacts_with_gaps(Fe_model& m, const Section& s1, const Section& s2, double a, const Model_options& o) {
+  for (const Pair_contact& pc : open_flank_contacts(s1, s2, a, m.contact, o.open_contact_gap))
+    m.contact.contacts.push_back(pc.point);
+  std::stable_sort(m.contact.contacts.begin(), m.contact.contacts.end(),
+                   [](const Contact_point& x, const Contact_point& y) { return x.tooth1 < y.tooth1; });
+  std::size_t binding = 0;
+  for (const Contact_point& p : m.contact.contacts) {
+    m.contact_gap.push_back(flank_gap(s1.tooth, s2.tooth, a, m.contact, p));
+    if (m.contact_gap.back() < m.contact_gap[binding]) binding = m.contact_gap.size() - 1;
   }
+  return binding;
+}
+
+} // namespace
+
+Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result& contact, const Pair_data& data,
+                         const Model_options& o) {
+  check_pair_data(data, o, contact);
+  check_model_mesh(gear1, "gear 1");
+  check_model_mesh(gear2, "gear 2");
   Fe_model m;
   m.options = o;
   m.youngs_modulus = data.youngs_modulus;
@@ -128,27 +156,16 @@ Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result&
   m.facewidth = data.facewidth;
   m.torque = data.torque;
   m.contact = contact;
-  const Tooth& t1 = gear1.section.tooth;
-  const Tooth& t2 = gear2.section.tooth;
-  // The open flank pairs the caller did not give (the Job overload gives them, for the refinement).
-  for (const Pair_contact& pc : open_flank_contacts(gear1.section, gear2.section, data.centre_distance, contact, o.open_contact_gap))
-    m.contact.contacts.push_back(pc.point);
-  std::stable_sort(m.contact.contacts.begin(), m.contact.contacts.end(),
-                   [](const Contact_point& x, const Contact_point& y) { return x.tooth1 < y.tooth1; });
-  std::size_t binding = 0;
-  for (const Contact_point& p : m.contact.contacts) {
-    m.contact_gap.push_back(flank_gap(t1, t2, data.centre_distance, m.contact, p));
-    if (m.contact_gap.back() < m.contact_gap[binding]) binding = m.contact_gap.size() - 1;
-  }
+  const std::size_t binding = contacts_with_gaps(m, gear1.section, gear2.section, data.centre_distance, o);
   // Turn gear 2 into gear 1 by the overlap: the lever is the binding contact normal's distance from O2.
-  const Contact_point& cp = m.contact.contacts[binding];
-  const Vec2 n = rotate(t1.curve(Boundary_curve::right_profile).left_normal(cp.t1), m.contact.rotation1 - cp.tooth1 * 2 * pi / t1.teeth);
-  const double lever2 = std::abs(cross(cp.world - Vec2{0, data.centre_distance}, n));
+  const Tooth& t2 = gear2.section.tooth;
+  const double lever2 =
+      describe_contact(gear1.section.tooth, t2, data.centre_distance, m.contact.rotation1, m.contact.contacts[binding]).lever2;
   m.overlap_angle = o.overlap / lever2;
   std::array<Gear_pose, 2> pose{gear1_pose(m.contact), gear2_pose(t2, data.centre_distance, m.contact)};
   pose[1].angle -= m.overlap_angle;
   std::array<Pair_gear*, 2> gears{&gear1, &gear2};
-  for (int g = 0; g < 2; ++g) { // the sections move into the model: t1 and t2 are not used below
+  for (int g = 0; g < 2; ++g) { // the sections move into the model: t2 is not used below
     Model_body& b = m.body[g];
     b.name = "G" + std::to_string(g + 1);
     b.section = std::move(gears[g]->section);
