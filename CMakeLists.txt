@@ -36,6 +36,7 @@ add_library(gearquad
   src/section.cpp
   src/job/read.cpp
   src/job/check.cpp
+  src/job/mirror.cpp
   src/decomposition.cpp
   src/seeds.cpp
   src/mesh.cpp

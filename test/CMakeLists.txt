@@ -13,6 +13,8 @@ list(APPEND GEARQUAD_TESTS test_cycle)
 list(APPEND GEARQUAD_TESTS test_threads)
 # The automatic contact refinement's size rule (issue 10).
 list(APPEND GEARQUAD_TESTS test_pipeline_contact)
+# Asymmetric teeth under either sense of rotation: the mirrored job (issue 12).
+list(APPEND GEARQUAD_TESTS test_sense)
 foreach(t ${GEARQUAD_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE gearquad gearquad_test_main)

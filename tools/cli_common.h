@@ -38,7 +38,8 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
              const Output_options& oo, bool quiet);
 int cmd_quality(const std::string& path, bool json, const std::string& elements_csv);
 int cmd_model(const std::string& job_path, const std::string& dir, const std::string& dialect, const std::string& method,
-              double penalty, double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet);
+              double penalty, double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet,
+              const std::string& driving_flanks = "");
 /// gearquad solve's own options: the CalculiX program and threads, and --verify.
 struct Solve_options {
   std::string ccx = "ccx";
@@ -46,7 +47,8 @@ struct Solve_options {
   bool verify = false;
 };
 int cmd_solve(const std::string& job_path, const std::string& dir, const std::string& method, double penalty,
-              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet, const Solve_options& so);
+              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet, const Solve_options& so,
+              const std::string& driving_flanks = "");
 
 int run_sweep(const std::string& job_path, const std::vector<std::string>& vary, const std::string& out_csv,
               int jobs, int gear);

@@ -36,6 +36,10 @@ CLI::App* add_cycle_command(CLI::App& app, Cycle_args& a) {
   c->add_flag("--job-contact", a.job_contact,
               "Keep the job's [model] contact_level/contact_radius circle instead of the automatic contact refinement");
   c->add_flag("--quiet", a.quiet, "Print nothing but errors");
+  c->add_option("--driving-flanks", a.driving_flanks,
+                "right or left: the flanks of gear 1 that drive (overrides [pair] driving_flanks; left: gear 1 turns "
+                "counter-clockwise, run as the pair's mirror image)")
+      ->check(CLI::IsMember({"right", "left"}));
   c->add_flag("--plan", a.plan,
               "Write one CalculiX deck per position, tasks.txt, run_parallel.sh (GNU parallel) and cycle.sbatch (Slurm array) "
               "instead of solving");
@@ -53,6 +57,7 @@ std::string plan_json(const Cycle_args& a) {
   j["from"] = a.from ? nlohmann::ordered_json(*a.from) : nlohmann::ordered_json(nullptr);
   j["to"] = a.to ? nlohmann::ordered_json(*a.to) : nlohmann::ordered_json(nullptr);
   j["open_gap"] = a.open_gap ? nlohmann::ordered_json(*a.open_gap) : nlohmann::ordered_json(nullptr);
+  if (!a.driving_flanks.empty()) j["driving_flanks"] = a.driving_flanks;
   return j.dump(2) + "\n";
 }
 
@@ -73,6 +78,7 @@ Cycle_args from_plan(const Cycle_args& given) {
     if (!j.at("from").is_null()) a.from = j.at("from").get<double>();
     if (!j.at("to").is_null()) a.to = j.at("to").get<double>();
     // Plans from before open contacts: touching pairs only, as they were planned.
+    a.driving_flanks = j.value("driving_flanks", std::string());
     a.open_gap = !j.contains("open_gap") ? std::optional<double>(0.0)
                  : j.at("open_gap").is_null() ? std::nullopt : std::optional<double>(j.at("open_gap").get<double>());
     return a;
@@ -88,7 +94,12 @@ int cmd_cycle(const Cycle_args& given) {
   if (given.collect.empty() && (given.job.empty() || given.dir.empty()))
     throw Error("cycle: give the job and -o DIR (or --collect DIR of a plan)");
   const Cycle_args a = given.collect.empty() ? given : from_plan(given);
-  const Job job = read_job(a.job);
+  Job job = read_job(a.job);
+  if (!a.driving_flanks.empty()) job.driving_flanks = parse_driving_flanks(a.driving_flanks, "--driving-flanks");
+  if (job.driving_flanks == left_flank && !a.quiet)
+    std::cerr << "gearquad: cycle: gear 1 drives through its left flanks (counter-clockwise): run as the pair's mirror image "
+                 "driven clockwise; --from/--to are negated into that frame, and the positions, rotations, tooth indices and "
+                 ".vtu files are of the mirror image (cycle.json setup.frame = \"mirrored\")\n";
   Cycle_options o;
   o.positions = a.positions;
   o.from_deg = a.from;
@@ -130,8 +141,9 @@ int cmd_cycle(const Cycle_args& given) {
     out.open(out_path(a.dir, (std::string("cycle_") + w + ".svg").c_str())).write(cycle_svg(r, w));
   out.commit();
   const Cycle_summary s = summarise_cycle(r);
-  std::printf("gearquad cycle: %zu positions (%zu failed) in %.1f s; loaded TE peak-to-peak %.3f um; mesh stiffness single %.2f, "
+  std::printf("gearquad cycle: %s flanks driving%s; %zu positions (%zu failed) in %.1f s; loaded TE peak-to-peak %.3f um; mesh stiffness single %.2f, "
               "mean %.2f N/(mm um) (ISO 6336-1 c' %.2f, c_gamma_alpha %.2f); wrote %s/cycle.{csv,json,pvd} and cycle_*.svg\n",
+              driving_flanks_name(r.setup.driving_flanks), r.setup.mirrored ? " (mirrored frame)" : "",
               r.positions.size(), r.failed(), r.wall_seconds, s.te_loaded_ptp_um, s.stiffness_single, s.stiffness_mean,
               r.iso.c_prime, r.iso.c_gamma_alpha, a.dir.c_str());
   if (r.failed() > 0) {

@@ -16,6 +16,7 @@ struct Cycle_args {
   bool job_contact = false, quiet = false;
   bool plan = false;           ///< write the decks and task lists only
   std::string collect;         ///< DIR of a plan: read its ccx results
+  std::string driving_flanks;  ///< "right" / "left" overrides [pair] driving_flanks; empty: the job's
 };
 
 /// Adds the `cycle` subcommand to the app, filling `a`.

@@ -108,14 +108,27 @@ Json contacts_json(const Fe_results& res) {
   return out;
 }
 
+// The job file with the command line's --driving-flanks, in the frame the model is made in: a
+// left-driving job as its mirror image (job.h), said on stderr.
+Job model_frame_job(const std::string& job_path, const std::string& driving_flanks, bool quiet, const char* command) {
+  Job job = read_job(job_path);
+  if (!driving_flanks.empty()) job.driving_flanks = parse_driving_flanks(driving_flanks, "--driving-flanks");
+  if (job.driving_flanks == left_flank && !quiet)
+    std::fprintf(stderr, "gearquad: %s: gear 1 drives through its left flanks (counter-clockwise): modelled as the pair's mirror "
+                         "image driven clockwise; the deck, meshes and results are of the mirror image (frame \"mirrored\")\n",
+                 command);
+  return driving_frame_job(job);
+}
+
 } // namespace
 
 int cmd_model(const std::string& job_path, const std::string& dir, const std::string& dialect, const std::string& method,
-              double penalty, double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet) {
+              double penalty, double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet,
+              const std::string& driving_flanks) {
   Progress P("model", quiet);
   if (dialect != "abaqus" && dialect != "calculix") throw Error("--dialect " + dialect + ": use abaqus or calculix");
   auto t = P.begin("reading the job");
-  const Job job = read_job(job_path);
+  const Job job = model_frame_job(job_path, driving_flanks, quiet, "model");
   nlohmann::ordered_json timing;
   timing["job"] = P.done(t, "job read");
   const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
@@ -138,7 +151,8 @@ int cmd_model(const std::string& job_path, const std::string& dir, const std::st
   r["gearquad_version"] = version();
   r["job"] = job_path;
   r["dialect"] = dialect;
-  r["model"] = model_json(fm);
+  r["loading"] = loading_json(job, fm);
+  r["model"] = model_json(fm, &job);
   timing["total"] = P.elapsed();
   r["timing_s"] = timing;
   out.open(out_path(dir, "report.json")).write(r.dump(2) + "\n");
@@ -184,7 +198,8 @@ Solved solve_job(const Job& job, const std::string& job_path, const Model_option
   nlohmann::ordered_json& r = s.r;
   r["gearquad_version"] = version();
   r["job"] = job_path;
-  r["model"] = model_json(fm);
+  r["loading"] = loading_json(job, fm);
+  r["model"] = model_json(fm, &job);
   r["solver"] = {{"program", so.ccx}, {"threads", so.threads}, {"seconds", secs}};
   r["hertz"] = {{"p_max_MPa", h.p_max}, {"contact_width_mm", 2 * h.half_width}, {"radius1_mm", h.radius1},
                 {"radius2_mm", h.radius2}, {"effective_radius_mm", h.effective_radius}, {"normal_load_N", h.normal_load},
@@ -321,9 +336,10 @@ Json verify_json(const Fe_results& a, const Fe_results& b, bool quiet) {
 } // namespace
 
 int cmd_solve(const std::string& job_path, const std::string& dir, const std::string& method, double penalty,
-              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet, const Solve_options& so) {
+              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet, const Solve_options& so,
+              const std::string& driving_flanks) {
   Progress P("solve", quiet);
-  const Job job = read_job(job_path);
+  const Job job = model_frame_job(job_path, driving_flanks, quiet, "solve");
   const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
   Solved s = solve_job(job, job_path, mo, dir, so, quiet, P);
   if (so.verify) {
@@ -340,7 +356,7 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
   P.finish("");
   const Fe_results& res = s.res;
   const Hertz_result& h = res.hertz;
-  std::cout << "gearquad solve: p_max " << res.p_max << " MPa (Hertz " << h.p_max << "), width " << res.width_fit
+  std::cout << "gearquad solve: " << (job.mirrored ? "left flanks driving (mirrored frame): " : "") << "p_max " << res.p_max << " MPa (Hertz " << h.p_max << "), width " << res.width_fit
             << " mm (Hertz " << 2 * h.half_width << "), von Mises " << res.von_mises_contact << " MPa at the contact, "
             << res.von_mises_fillet[0] << " MPa at the loaded fillet; wrote " << dir << "/results.json\n";
   return 0;

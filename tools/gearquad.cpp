@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
                                             "pressure.svg, von_mises.svg");
   std::string dialect = "calculix", fe_method = "proposed";
   double penalty = -1, friction = -1;
+  std::string driving_flanks; // empty: the job's [pair] driving_flanks
   for (auto* c : {model, solve}) {
     c->add_option("job", job, "Job file (TOML) with [gear1], [gear2], [pair], [material]")->required();
     c->add_option("-o,--output", dir, "Output directory (created if missing)")->required();
@@ -93,6 +94,10 @@ int main(int argc, char** argv) {
     c->add_flag("--ascii", ascii, "ASCII mesh_gear*.vtu (default: binary, VTK appended raw data)");
     c->add_flag("--compress", compress, "zlib-compressed mesh_gear*.vtu");
     c->add_flag("-q,--quiet", quiet, "No progress on stderr");
+    c->add_option("--driving-flanks", driving_flanks,
+                  "right or left: the flanks of gear 1 that drive (overrides [pair] driving_flanks; left: gear 1 turns "
+                  "counter-clockwise, modelled as the pair's mirror image)")
+        ->check(CLI::IsMember({"right", "left"}));
   }
   model->add_option("--dialect", dialect, "abaqus or calculix");
   Solve_options so;
@@ -143,8 +148,8 @@ int main(int argc, char** argv) {
                       output_options(formats, formats_opt->count() > 0, ascii, compress, window), quiet);
     const Vtu_encoding enc = output_options("vtu", false, ascii, compress, "").vtu_encoding();
     if (*qual) return cmd_quality(mesh_file, as_json, elements_csv);
-    if (*model) return cmd_model(job, dir, dialect, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet);
-    if (*solve) return cmd_solve(job, dir, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet, so);
+    if (*model) return cmd_model(job, dir, dialect, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet, driving_flanks);
+    if (*solve) return cmd_solve(job, dir, fe_method, penalty, friction, o.nseg, !no_refine, !no_smooth, enc, quiet, so, driving_flanks);
     if (*sweep) return run_sweep(job, vary, csv, jobs, o.gear);
     if (*cycle) return cmd_cycle(cycle_args);
   } catch (const std::exception& e) {

@@ -63,7 +63,7 @@ nlohmann::ordered_json quality_json(const Quality_summary& q) {
           {"aspect_ratio_max", q.aspect_ratio_max}, {"oddy_histogram", h}};
 }
 
-nlohmann::ordered_json model_json(const Fe_model& fm) {
+nlohmann::ordered_json model_json(const Fe_model& fm, const Job* job) {
   nlohmann::ordered_json j;
   j["method"] = fm.options.method;
   j["refined"] = fm.options.refine;
@@ -78,7 +78,7 @@ nlohmann::ordered_json model_json(const Fe_model& fm) {
     j[fm.body[b].name] = {{"nodes", fm.body[b].mesh.number_of_vertices()}, {"elements", fm.body[b].mesh.number_of_faces()},
                           {"centre", {fm.body[b].pose.centre.x, fm.body[b].pose.centre.y}}, {"angle_rad", fm.body[b].pose.angle}};
   j["contact"] = contact_json(fm.contact);
-  if (fm.pair) j["pair"] = pair_json(*fm.pair);
+  if (fm.pair) j["pair"] = pair_json(*fm.pair, job && job->mirrored);
   j["contact_elements"] = fm.options.contact_elements;
   Json cr = Json::object();
   for (int b = 0; b < 2; ++b) {
@@ -95,7 +95,7 @@ namespace {
 Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 } // namespace
 
-Json pair_json(const Pair_analysis& p) {
+Json pair_json(const Pair_analysis& p, bool mirrored) {
   Json j;
   j["centre_distance_mm"] = p.centre_distance;
   j["zero_backlash_centre_distance_mm"] = number(p.zero_backlash_centre_distance);
@@ -105,7 +105,7 @@ Json pair_json(const Pair_analysis& p) {
   for (int s = 0; s < 2; ++s) {
     const Side_analysis& a = p.side[s];
     j[s == drive_side ? "drive" : "coast"] = {
-        {"flanks", s == drive_side ? "right" : "left"},
+        {"flanks", (s == drive_side) != mirrored ? "right" : "left"},
         {"operating_pressure_angle_deg", number(a.operating_pressure_angle_deg)},
         {"contact_ratio", number(a.contact_ratio)},
         {"contact_ratio_unloaded", number(a.contact_ratio_unloaded)},
@@ -124,6 +124,18 @@ Json pair_json(const Pair_analysis& p) {
                         {"curvature_radius2_mm", number(c.curvature2 != 0 ? 1.0 / c.curvature2 : INFINITY)},
                         {"lever1_mm", c.lever1}, {"lever2_mm", c.lever2}, {"pressure_angle_deg", c.pressure_angle_deg}});
   j["contacts"] = contacts;
+  return j;
+}
+
+Json loading_json(const Job& job, const Fe_model& fm) {
+  const bool left = job.mirrored; // the model's job drives through its right flanks
+  Json j = {{"driving_flanks", left ? "left" : "right"}, {"gear1_turns", left ? "counter-clockwise" : "clockwise"},
+            {"frame", left ? "mirrored" : "job"}};
+  if (left)
+    j["frame_note"] = "the job's pair mirrored x -> -x, driven clockwise through the mirror's right flanks (the job's left): "
+                      "model.inp, the meshes, the .vtu fields, coordinates, rotations and tooth indices are of the mirror image";
+  j["loaded_flank_pressure_angle_deg"] = {number(driving_pressure_angle_deg(job, 1)), number(driving_pressure_angle_deg(job, 2))};
+  j["operating_pressure_angle_deg"] = fm.pair ? number(fm.pair->side[drive_side].operating_pressure_angle_deg) : Json(nullptr);
   return j;
 }
 

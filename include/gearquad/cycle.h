@@ -71,10 +71,21 @@ struct Cycle_setup {
   std::vector<double> te_unloaded_rad; ///< per position, gear 2 angle
   std::vector<int> pairs_unloaded;     ///< tooth pairs touching in the unloaded analysis, per position
   double open_contact_gap = 0;         ///< mm, Cycle_options::open_contact_gap as used
+  /// The job's sense ([pair] driving_flanks). A left-driving job is run as its mirror image
+  /// (driving_frame_job, job.h): rotations, roll angles, positions and every file are of the
+  /// mirrored pair (frame "mirrored"; gear-1 rotations of the job's frame are the negatives).
+  Flank driving_flanks = right_flank;
+  bool mirrored = false;
+  /// Rack pressure angle of the loaded flank of each gear (NaN for teeth from points), and the
+  /// operating pressure angle of the loaded side (pair_analysis.h), deg.
+  double loaded_pressure_angle_deg[2] = {cycle_nan, cycle_nan};
+  double operating_pressure_angle_deg = cycle_nan;
 };
 
 /// Plans the cycle. Throws Error naming the option or job key when the job is no pair, the range
-/// is empty or the positions are too few.
+/// is empty or the positions are too few. A left-driving job (driving_flanks) is planned as its
+/// mirror image, options.from_deg/to_deg negated into that frame; every function below takes
+/// the job as read (or its driving_frame_job, the same).
 Cycle_setup plan_cycle(const Job& job, const Cycle_options& options);
 
 /// The job of position i: the position as [refinement] rotation, the cycle's section teeth, and

@@ -16,6 +16,9 @@ struct Gear_spec {
   Rack_gear_params rack;          ///< when !from_points
   std::string profile_csv;        ///< when from_points (absolute, or relative to the job file)
   Profile_tooth_params profile;   ///< when from_points
+  /// when from_points: the tooth is the CSV's mirrored x -> -x (left and right curves swapped,
+  /// the top land reversed); set by mirror_job, not a job-file key.
+  bool mirror_points = false;
   double facewidth = 20.0;        ///< mm
 };
 
@@ -48,6 +51,14 @@ struct Job {
   int section_teeth = 1;
   double centre_distance = 0.0;   ///< mm, for a pair
   double torque = 0.0;            ///< N m on the driving gear
+  /// [pair] driving_flanks: the flanks of gear 1 (its local frame, tooth 0 on +y: right = x > 0)
+  /// that drive gear 2. right_flank (default): gear 1 turns clockwise; left_flank: counter-clockwise,
+  /// asymmetric teeth loaded on their other flanks. The model stages run right-driving jobs:
+  /// driving_frame_job turns a left-driving job into its mirror image.
+  Flank driving_flanks = right_flank;
+  /// True for a mirror image made by mirror_job: the stages' meshes, decks and results are the
+  /// job file's pair mirrored x -> -x (the frame the outputs state as "mirrored").
+  bool mirrored = false;
   double youngs_modulus = 210000.0; ///< MPa
   double poisson_ratio = 0.3;
   Seeding_options seeding;
@@ -68,5 +79,35 @@ void check_job(const Job& job);
 
 /// Builds the tooth of gear `gear` (1 or 2) of the job; checks the job first (check_job).
 Tooth make_tooth(const Job& job, int gear);
+
+/// The mirror image of a job about the gears' tooth axes (x -> -x in each gear's frame and in the
+/// pair's frame, where both tooth axes lie on the line of centres): rack flank parameters swapped,
+/// profile-CSV teeth mirrored (Gear_spec::mirror_points), refinement areas mirrored (curve names
+/// left <-> right, tooth k -> -k, top_land and bottom_rim t -> 1 - t, centres and polygons
+/// x -> -x; Q, T and C follow the contact and the loaded fillet), refinement.rotation negated,
+/// driving_flanks swapped and `mirrored` toggled. A mirrored pair driven clockwise through its
+/// right flanks is the job's pair driven counter-clockwise through its left flanks.
+Job mirror_job(const Job& job);
+
+/// The points of a tooth mirrored x -> -x: left and right curves swapped (each keeps its sense:
+/// profiles tip to root, fillets profile to rim side), the top land reversed (left to right).
+Profile_points mirrored_profile_points(const Profile_points& points);
+
+/// The job the model stages run (make_pair_model, the cycle): the job itself when gear 1 drives
+/// through its right flanks, else mirror_job(job). Idempotent.
+Job driving_frame_job(const Job& job);
+
+/// A gear-1 rotation (deg or rad, counter-clockwise) of the job's frame in driving_frame_job's frame.
+inline double driving_frame_rotation(const Job& job, double rotation) {
+  return job.driving_flanks == left_flank ? -rotation : rotation;
+}
+
+/// "right" or "left"; parse_driving_flanks throws Error naming `what` (the job key or option).
+const char* driving_flanks_name(Flank f);
+Flank parse_driving_flanks(const std::string& value, const std::string& what);
+
+/// The rack pressure angle (deg) of the driving flank of gear `gear` (1 or 2) as the job gives
+/// it; NaN for a tooth from points.
+double driving_pressure_angle_deg(const Job& job, int gear);
 
 } // namespace gearquad

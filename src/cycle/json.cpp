@@ -130,7 +130,16 @@ std::string cycle_json(const Cycle_result& r, const std::string& job_path) {
                 {"single_contact_begin_roll_deg", s.single_begin_deg}, {"single_contact_end_roll_deg", s.single_end_deg},
                 {"lpstc_radius1_mm", num(s.lpstc_radius1)}, {"hpstc_radius1_mm", num(s.hpstc_radius1)},
                 {"open_contact_gap_mm", s.open_contact_gap},
-                {"te_sign", "gear 2's lag behind its rigid kinematic position (positive: behind)"}};
+                {"te_sign", "gear 2's lag behind its rigid kinematic position (positive: behind)"},
+                {"driving_flanks", s.driving_flanks == left_flank ? "left" : "right"},
+                {"gear1_turns", s.driving_flanks == left_flank ? "counter-clockwise" : "clockwise"},
+                {"frame", s.mirrored ? "mirrored" : "job"},
+                {"frame_note", s.mirrored ? "the job's pair mirrored x -> -x (driven clockwise through the mirror's right flanks, "
+                                            "the job's left): rotations, positions, tooth indices and the .vtu fields are of the "
+                                            "mirror image; the job's gear-1 rotation is -rotation1"
+                                          : "the job's frame"},
+                {"loaded_flank_pressure_angle_deg", {num(s.loaded_pressure_angle_deg[0]), num(s.loaded_pressure_angle_deg[1])}},
+                {"operating_pressure_angle_deg", num(s.operating_pressure_angle_deg)}};
   const Iso6336_stiffness& iso = r.iso;
   Json iso_j = {{"method", "ISO 6336-1 method B, solid bodies (C_R = 1), C_M = 0.8"},
                 {"q_prime_mm_um_per_N", num(iso.q_prime)}, {"c_th", num(iso.c_th)}, {"C_B", num(iso.C_B)},

@@ -58,7 +58,12 @@ double radius_at(const Tooth& t1, const Tooth& t2, double a, double rotation1, i
 
 } // namespace
 
-Cycle_setup plan_cycle(const Job& job, const Cycle_options& o) {
+Cycle_setup plan_cycle(const Job& user_job, const Cycle_options& user_options) {
+  // A left-driving job runs as its mirror image driven clockwise: its rotations are the negatives.
+  const Job job = driving_frame_job(user_job);
+  Cycle_options o = user_options;
+  if (o.from_deg) o.from_deg = driving_frame_rotation(user_job, *o.from_deg);
+  if (o.to_deg) o.to_deg = driving_frame_rotation(user_job, *o.to_deg);
   if (job.gears.size() < 2 || !(job.centre_distance > 0.0))
     throw Error("the job '" + job.path + "' describes no pair: give [gear2] and [pair] centre_distance");
   if (o.jobs < 1) throw Error("cycle: --jobs must be at least 1");
@@ -69,9 +74,13 @@ Cycle_setup plan_cycle(const Job& job, const Cycle_options& o) {
   s.z2 = t2.teeth;
   s.pitch1 = 2 * pi / s.z1;
   s.job_section_teeth = job.section_teeth;
+  s.driving_flanks = job.mirrored ? left_flank : right_flank; // of the job file's pair
+  s.mirrored = job.mirrored;
+  for (int g = 0; g < 2; ++g) s.loaded_pressure_angle_deg[g] = driving_pressure_angle_deg(job, g + 1);
   const Pair_analysis pa = analyse_pair(t1, t2, a); // at the pitch point; errors for pairs that cannot mesh
   s.rotation_pitch_point = pa.rotation1;
   const Side_analysis& D = pa.side[drive_side];
+  s.operating_pressure_angle_deg = D.operating_pressure_angle_deg;
   s.contact_ratio = D.contact_ratio;
   s.contact_start_rotation1 = D.contact_start_rotation1;
   s.contact_end_rotation1 = D.contact_end_rotation1;
@@ -141,7 +150,7 @@ Model_options position_model_options(const Job& pj, const Cycle_setup& s) {
 }
 
 Job position_job(const Job& job, const Cycle_setup& s, std::size_t i, const Cycle_options& o) {
-  Job j = job;
+  Job j = driving_frame_job(job); // the setup's rotations are of that frame
   j.refinement.at_pitch_point = false;
   j.refinement.rotation_deg = deg(s.rotations.at(i));
   j.section_teeth = s.section_teeth;
@@ -152,7 +161,8 @@ Job position_job(const Job& job, const Cycle_setup& s, std::size_t i, const Cycl
   return j;
 }
 
-Iso6336_stiffness iso6336_mesh_stiffness(const Job& job, double contact_ratio) {
+Iso6336_stiffness iso6336_mesh_stiffness(const Job& user_job, double contact_ratio) {
+  const Job job = driving_frame_job(user_job); // its right flanks are the loaded ones
   Iso6336_stiffness s;
   s.contact_ratio = contact_ratio;
   if (job.gears.size() < 2 || job.gears[0].from_points || job.gears[1].from_points) return s;

@@ -195,9 +195,12 @@ Job read_job(const std::string& path) {
       get(*s, "section", "teeth", job.section_teeth, 1, max_teeth);
     }
     if (const auto* p = find_key(root, "pair")) {
-      check_keys(*p, "pair", {"centre_distance", "torque"});
+      check_keys(*p, "pair", {"centre_distance", "torque", "driving_flanks"});
       get(*p, "pair", "centre_distance", job.centre_distance, positive(max_length, "mm"));
       get(*p, "pair", "torque", job.torque, symmetric(1e9, "N m"));
+      std::string flanks = "right";
+      get(*p, "pair", "driving_flanks", flanks);
+      job.driving_flanks = parse_driving_flanks(flanks, "job key 'pair.driving_flanks'");
     }
     if (const auto* m = find_key(root, "material")) {
       check_keys(*m, "material", {"youngs_modulus", "poisson_ratio"});
@@ -255,7 +258,11 @@ Tooth make_tooth(const Job& job, int gear) {
   // The message names the gear: a pair's stages build both teeth, so an error about gear 1 can
   // come up while gear 2 is meshed.
   try {
-    if (g.from_points) return make_profile_tooth(read_profile_csv(g.profile_csv), g.profile);
+    if (g.from_points) {
+      Profile_points pts = read_profile_csv(g.profile_csv);
+      if (g.mirror_points) pts = mirrored_profile_points(pts);
+      return make_profile_tooth(pts, g.profile);
+    }
     return make_rack_tooth(g.rack);
   } catch (const Error& e) {
     throw Error("gear " + std::to_string(gear) + ": " + e.what());
