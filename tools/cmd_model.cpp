@@ -57,7 +57,8 @@ void print_warnings(const Fe_model& fm) {
 
 // ISO 6336-3 method B nominal root stress of both loaded teeth for the load at the analysed
 // contact (its normal force from the torque), beside the FE figures.
-Json root_stress_json(const Fe_model& fm, const Hertz_result& h) {
+// `mirrored`: the model is a left-driving job's mirror image; flanks are named as the job's.
+Json root_stress_json(const Fe_model& fm, const Hertz_result& h, bool mirrored) {
   Json out = Json::array();
   const Contact_point& cp = fm.contact.contacts[primary_contact(fm)];
   for (int g = 0; g < 2; ++g) {
@@ -65,7 +66,7 @@ Json root_stress_json(const Fe_model& fm, const Hertz_result& h) {
     try {
       const Iso6336_root_stress s =
           iso6336_root_stress(tooth, right_flank, g == 0 ? cp.t1 : cp.t2, h.normal_load, fm.facewidth);
-      out.push_back({{"gear", g + 1}, {"tooth", g == 0 ? cp.tooth1 : cp.tooth2}, {"flank", "right"},
+      out.push_back({{"gear", g + 1}, {"tooth", g == 0 ? cp.tooth1 : cp.tooth2}, {"flank", mirrored ? "left" : "right"},
                      {"sigma_F0_MPa", s.sigma_F0}, {"Y_F", std::isfinite(s.Y_F) ? Json(s.Y_F) : Json(nullptr)},
                      {"Y_S", s.Y_S}, {"s_Fn_mm", s.s_Fn}, {"h_F_mm", s.h_F}, {"alpha_Fen_deg", s.alpha_Fen_deg},
                      {"rho_F_mm", s.rho_F}, {"q_s", s.q_s}, {"q_s_in_range", s.q_s_in_range},
@@ -236,11 +237,12 @@ Solved solve_job(const Job& job, const std::string& job_path, const Model_option
               << " %): a contact is missing or the contact analysis's levers do not hold under load; see results.json "
                  "force_balance and contacts[]\n";
   }
-  r["root_stress_iso6336"] = root_stress_json(fm, h);
+  r["root_stress_iso6336"] = root_stress_json(fm, h, job.mirrored);
   {
     Json fl = Json::array();
     for (const Fillet_stress& f : res.fillets)
-      fl.push_back({{"gear", f.gear}, {"tooth", f.tooth}, {"fillet", f.curve == Boundary_curve::right_fillet ? "right (loaded)" : "left"},
+      fl.push_back({{"gear", f.gear}, {"tooth", f.tooth}, {"fillet", f.curve == Boundary_curve::right_fillet ? (job.mirrored ? "left (loaded)" : "right (loaded)")
+                                                                                 : (job.mirrored ? "right" : "left")},
                     {"nodes", f.nodes}, {"max_principal_MPa", f.max_principal},
                     {"max_principal_at", {f.max_principal_at.x, f.max_principal_at.y}}, {"von_mises_MPa", f.von_mises},
                     {"von_mises_at", {f.von_mises_at.x, f.von_mises_at.y}}});
