@@ -230,6 +230,55 @@ TEST_CASE("sense: the reversed deck is the deck of the job with its flanks swapp
   CHECK(position_job(reversed, sr, 0, o).refinement.rotation_deg == position_job(hand, sh, 0, oh).refinement.rotation_deg);
 }
 
+TEST_CASE("sense: a pair of asymmetric teeth from points: the reversed deck is the deck of the points mirrored by hand", "[sense]") {
+  // The 20/30 deg rack tooth of data/asymmetric.toml (0.05 mm thinning) as points, both gears.
+  Job rack = read_job(data + "/asymmetric.toml");
+  rack.gears[0].rack.thinning = 0.05;
+  const Tooth t = make_tooth(rack, 1);
+  using C = Boundary_curve;
+  auto csv = [&](bool mirrored) {
+    std::string out = "curve,x,y\n";
+    for (C c : {C::top_land, C::left_profile, C::right_profile, C::left_fillet, C::right_fillet}) {
+      C name = c; // mirrored by hand: x -> -x, left <-> right, the top land from left to right again
+      if (mirrored && c == C::left_profile) name = C::right_profile;
+      if (mirrored && c == C::right_profile) name = C::left_profile;
+      if (mirrored && c == C::left_fillet) name = C::right_fillet;
+      if (mirrored && c == C::right_fillet) name = C::left_fillet;
+      for (int i = 0; i <= 60; ++i) {
+        const double u = (c == C::top_land && mirrored ? 60 - i : i) / 60.0; // the same samples, reversed
+        const Vec2 p = t.curve(c).point(u);
+        char b[120];
+        std::snprintf(b, sizeof b, "%s,%.17g,%.17g\n", to_string(name), mirrored ? -p.x : p.x, p.y);
+        out += b;
+      }
+    }
+    return out;
+  };
+  const std::string dir = gq_test::temp_dir("sense_csv_pair");
+  auto pair = [&](const std::string& file) {
+    Job j = read_job(data + "/paper_pair.toml");
+    for (Gear_spec& g : j.gears) {
+      g = Gear_spec{};
+      g.from_points = true;
+      g.profile_csv = file;
+      g.profile.teeth = 30;
+      g.profile.rim_inner_radius = t.rim_radius;
+    }
+    j.smoothing_enabled = false;
+    return j;
+  };
+  Job reversed = pair(write_file(dir, "tooth.csv", csv(false)));
+  reversed.driving_flanks = left_flank;
+  const Job hand = pair(write_file(dir, "tooth_mirrored.csv", csv(true)));
+  Model_options mo;
+  mo.contact_elements = 6;
+  const std::string deck = write_inp(make_pair_model(driving_frame_job(reversed), mo), Dialect::calculix);
+  const std::string hand_deck = write_inp(make_pair_model(hand, mo), Dialect::calculix);
+  CHECK(deck == hand_deck);
+  reversed.driving_flanks = right_flank;
+  CHECK(deck != write_inp(make_pair_model(reversed, mo), Dialect::calculix));
+}
+
 TEST_CASE("sense: a reversed position solved, forces and torque balanced", "[sense][ccx]") {
   Job reversed = asym();
   reversed.driving_flanks = left_flank;
