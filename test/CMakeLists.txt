@@ -48,6 +48,14 @@ if(GEARQUAD_BUILD_TOOLS)
   add_test(NAME example_own_tooth_and_area COMMAND gearquad_example_own_tooth)
 endif()
 
+# gearquad model --driving-flanks / [pair] driving_flanks: the reversed deck is the hand-swapped
+# job's, report.json states the sense (issue 12).
+if(GEARQUAD_BUILD_TOOLS AND Python3_Interpreter_FOUND)
+  add_test(NAME cli_sense
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sense.sh $<TARGET_FILE:gearquad_cli> ${PROJECT_SOURCE_DIR}/data
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_sense_out)
+endif()
+
 # The installed package works for a consumer project: install to a scratch prefix, then
 # configure and build a tiny project that calls find_package(gearquad).
 add_test(NAME install_consumer
