@@ -35,10 +35,14 @@ def figures(path):
     f["torque share, single"] = rng([q["torque_share"] for p in single for q in loaded(p)])
     f["torque share, double"] = rng([q["torque_share"] for p in double for q in loaded(p)])
     # Hertz where it applies to a pair with a real share of the load (>= 0.2 of the torque).
+    # Tip-corner contacts (p_max above twice Hertz: a singular corner, Hertz does not apply) apart.
     hz = [q["p_max_MPa"] / q["hertz_p_max_MPa"] - 1 for p in ok for q in p["pairs"]
-          if q["hertz_p_max_MPa"] and q["torque_share"] >= 0.2]
+          if q["hertz_p_max_MPa"] and q["torque_share"] >= 0.2 and q["p_max_MPa"] < 2 * q["hertz_p_max_MPa"]]
+    corners = ["%.0f MPa at psi %.2f (share %.2f, %.1f um open unloaded)" % (q["p_max_MPa"], p["roll_deg"], q["torque_share"], q["unloaded_gap_um"])
+               for p in ok for q in p["pairs"] if q["hertz_p_max_MPa"] and q["p_max_MPa"] >= 2 * q["hertz_p_max_MPa"]]
+    f["tip-corner contacts (p_max > 2 Hertz)"] = "; ".join(corners) or "none"
     f["p_max (single)"] = rng([q["p_max_MPa"] for p in single for q in loaded(p)], "%.0f") + " MPa"
-    f["p_max vs Hertz (pairs >= 0.2 of T)"] = rng([100 * x for x in hz], "%+.1f") + " %"
+    f["p_max vs Hertz (pairs >= 0.2 of T, no corner)"] = rng([100 * x for x in hz], "%+.1f") + " %"
     f["p_max, all pairs"] = rng([q["p_max_MPa"] for p in ok for q in loaded(p)], "%.0f") + " MPa"
     f["root stress gear 1 / 2, single"] = rng([q["fillet_max_principal1_MPa"] for p in single for q in loaded(p)], "%.0f") + \
         " / " + rng([q["fillet_max_principal2_MPa"] for p in single for q in loaded(p)], "%.0f") + " MPa"
