@@ -187,6 +187,10 @@ TEST_CASE("sense: driving_flanks errors name the key and the values", "[sense]")
                     Catch::Contains("'pair.driving_flanks' = 'up'") && Catch::Contains("\"right\"") && Catch::Contains("\"left\""));
   CHECK_THROWS_WITH(read_job(with("driving_flanks = 1")), Catch::Contains("'pair.driving_flanks' must be a string"));
   CHECK_THROWS_WITH(parse_driving_flanks("Left", "--driving-flanks"), Catch::Contains("--driving-flanks = 'Left'"));
+  Job bad = asym();
+  bad.driving_flanks = static_cast<Flank>(2);
+  CHECK_THROWS_WITH(check_job(bad), Catch::Contains("'pair.driving_flanks' = 2"));
+  CHECK_THROWS_WITH(make_tooth(bad, 1), Catch::Contains("'pair.driving_flanks' = 2"));
   CHECK(read_job(with("driving_flanks = \"left\"")).driving_flanks == left_flank);
   CHECK(read_job(with("driving_flanks = \"right\"")).driving_flanks == right_flank);
 }

@@ -32,6 +32,9 @@ void check_job(const Job& job) {
   check_int(job.section_teeth, "section.teeth", 1, max_teeth);
   check_number(job.centre_distance, "pair.centre_distance", at_least_zero(max_length, "mm"), "0 when there is no pair");
   check_number(job.torque, "pair.torque", symmetric(1e9, "N m"));
+  if (job.driving_flanks != left_flank && job.driving_flanks != right_flank) // a Job built in code
+    throw Error("job key 'pair.driving_flanks' = " + std::to_string(static_cast<int>(job.driving_flanks)) +
+                ": use right_flank or left_flank (\"right\" or \"left\" in the job file)");
   check_number(job.youngs_modulus, "material.youngs_modulus", positive(1e7, "MPa"));
   check_number(job.poisson_ratio, "material.poisson_ratio", {-1.0, 0.5, true, true, ""}, "plane strain needs -1 < nu < 0.5");
   const Seeding_options& so = job.seeding;
