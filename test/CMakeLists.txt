@@ -13,6 +13,8 @@ list(APPEND GEARQUAD_TESTS test_cycle)
 list(APPEND GEARQUAD_TESTS test_threads)
 # The automatic contact refinement's size rule (issue 10).
 list(APPEND GEARQUAD_TESTS test_pipeline_contact)
+# Asymmetric teeth under either sense of rotation: the mirrored job (issue 12).
+list(APPEND GEARQUAD_TESTS test_sense)
 foreach(t ${GEARQUAD_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE gearquad gearquad_test_main)
@@ -44,6 +46,14 @@ if(GEARQUAD_BUILD_TOOLS)
                    $<TARGET_FILE:gearquad_cli> ${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
   add_test(NAME example_program COMMAND gearquad_example ${CMAKE_CURRENT_BINARY_DIR}/example.off)
   add_test(NAME example_own_tooth_and_area COMMAND gearquad_example_own_tooth)
+endif()
+
+# gearquad model --driving-flanks / [pair] driving_flanks: the reversed deck is the hand-swapped
+# job's, report.json states the sense (issue 12).
+if(GEARQUAD_BUILD_TOOLS AND Python3_Interpreter_FOUND)
+  add_test(NAME cli_sense
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sense.sh $<TARGET_FILE:gearquad_cli> ${PROJECT_SOURCE_DIR}/data
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_sense_out)
 endif()
 
 # The installed package works for a consumer project: install to a scratch prefix, then

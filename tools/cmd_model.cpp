@@ -57,7 +57,8 @@ void print_warnings(const Fe_model& fm) {
 
 // ISO 6336-3 method B nominal root stress of both loaded teeth for the load at the analysed
 // contact (its normal force from the torque), beside the FE figures.
-Json root_stress_json(const Fe_model& fm, const Hertz_result& h) {
+// `mirrored`: the model is a left-driving job's mirror image; flanks are named as the job's.
+Json root_stress_json(const Fe_model& fm, const Hertz_result& h, bool mirrored) {
   Json out = Json::array();
   const Contact_point& cp = fm.contact.contacts[primary_contact(fm)];
   for (int g = 0; g < 2; ++g) {
@@ -65,7 +66,7 @@ Json root_stress_json(const Fe_model& fm, const Hertz_result& h) {
     try {
       const Iso6336_root_stress s =
           iso6336_root_stress(tooth, right_flank, g == 0 ? cp.t1 : cp.t2, h.normal_load, fm.facewidth);
-      out.push_back({{"gear", g + 1}, {"tooth", g == 0 ? cp.tooth1 : cp.tooth2}, {"flank", "right"},
+      out.push_back({{"gear", g + 1}, {"tooth", g == 0 ? cp.tooth1 : cp.tooth2}, {"flank", mirrored ? "left" : "right"},
                      {"sigma_F0_MPa", s.sigma_F0}, {"Y_F", std::isfinite(s.Y_F) ? Json(s.Y_F) : Json(nullptr)},
                      {"Y_S", s.Y_S}, {"s_Fn_mm", s.s_Fn}, {"h_F_mm", s.h_F}, {"alpha_Fen_deg", s.alpha_Fen_deg},
                      {"rho_F_mm", s.rho_F}, {"q_s", s.q_s}, {"q_s_in_range", s.q_s_in_range},
@@ -108,14 +109,27 @@ Json contacts_json(const Fe_results& res) {
   return out;
 }
 
+// The job file with the command line's --driving-flanks, in the frame the model is made in: a
+// left-driving job as its mirror image (job.h), said on stderr.
+Job model_frame_job(const std::string& job_path, const std::string& driving_flanks, bool quiet, const char* command) {
+  Job job = read_job(job_path);
+  if (!driving_flanks.empty()) job.driving_flanks = parse_driving_flanks(driving_flanks, "--driving-flanks");
+  if (job.driving_flanks == left_flank && !quiet)
+    std::fprintf(stderr, "gearquad: %s: gear 1 drives through its left flanks (counter-clockwise): modelled as the pair's mirror "
+                         "image driven clockwise; the deck, meshes and results are of the mirror image (frame \"mirrored\")\n",
+                 command);
+  return driving_frame_job(job);
+}
+
 } // namespace
 
 int cmd_model(const std::string& job_path, const std::string& dir, const std::string& dialect, const std::string& method,
-              double penalty, double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet) {
+              double penalty, double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet,
+              const std::string& driving_flanks) {
   Progress P("model", quiet);
   if (dialect != "abaqus" && dialect != "calculix") throw Error("--dialect " + dialect + ": use abaqus or calculix");
   auto t = P.begin("reading the job");
-  const Job job = read_job(job_path);
+  const Job job = model_frame_job(job_path, driving_flanks, quiet, "model");
   nlohmann::ordered_json timing;
   timing["job"] = P.done(t, "job read");
   const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
@@ -138,7 +152,8 @@ int cmd_model(const std::string& job_path, const std::string& dir, const std::st
   r["gearquad_version"] = version();
   r["job"] = job_path;
   r["dialect"] = dialect;
-  r["model"] = model_json(fm);
+  r["loading"] = loading_json(job, fm);
+  r["model"] = model_json(fm, &job);
   timing["total"] = P.elapsed();
   r["timing_s"] = timing;
   out.open(out_path(dir, "report.json")).write(r.dump(2) + "\n");
@@ -184,7 +199,8 @@ Solved solve_job(const Job& job, const std::string& job_path, const Model_option
   nlohmann::ordered_json& r = s.r;
   r["gearquad_version"] = version();
   r["job"] = job_path;
-  r["model"] = model_json(fm);
+  r["loading"] = loading_json(job, fm);
+  r["model"] = model_json(fm, &job);
   r["solver"] = {{"program", so.ccx}, {"threads", so.threads}, {"seconds", secs}};
   r["hertz"] = {{"p_max_MPa", h.p_max}, {"contact_width_mm", 2 * h.half_width}, {"radius1_mm", h.radius1},
                 {"radius2_mm", h.radius2}, {"effective_radius_mm", h.effective_radius}, {"normal_load_N", h.normal_load},
@@ -221,11 +237,12 @@ Solved solve_job(const Job& job, const std::string& job_path, const Model_option
               << " %): a contact is missing or the contact analysis's levers do not hold under load; see results.json "
                  "force_balance and contacts[]\n";
   }
-  r["root_stress_iso6336"] = root_stress_json(fm, h);
+  r["root_stress_iso6336"] = root_stress_json(fm, h, job.mirrored);
   {
     Json fl = Json::array();
     for (const Fillet_stress& f : res.fillets)
-      fl.push_back({{"gear", f.gear}, {"tooth", f.tooth}, {"fillet", f.curve == Boundary_curve::right_fillet ? "right (loaded)" : "left"},
+      fl.push_back({{"gear", f.gear}, {"tooth", f.tooth}, {"fillet", f.curve == Boundary_curve::right_fillet ? (job.mirrored ? "left (loaded)" : "right (loaded)")
+                                                                                 : (job.mirrored ? "right" : "left")},
                     {"nodes", f.nodes}, {"max_principal_MPa", f.max_principal},
                     {"max_principal_at", {f.max_principal_at.x, f.max_principal_at.y}}, {"von_mises_MPa", f.von_mises},
                     {"von_mises_at", {f.von_mises_at.x, f.von_mises_at.y}}});
@@ -321,9 +338,10 @@ Json verify_json(const Fe_results& a, const Fe_results& b, bool quiet) {
 } // namespace
 
 int cmd_solve(const std::string& job_path, const std::string& dir, const std::string& method, double penalty,
-              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet, const Solve_options& so) {
+              double friction, int nseg, bool refine, bool smooth, Vtu_encoding enc, bool quiet, const Solve_options& so,
+              const std::string& driving_flanks) {
   Progress P("solve", quiet);
-  const Job job = read_job(job_path);
+  const Job job = model_frame_job(job_path, driving_flanks, quiet, "solve");
   const Model_options mo = model_options(job, method, penalty, friction, nseg, refine, smooth);
   Solved s = solve_job(job, job_path, mo, dir, so, quiet, P);
   if (so.verify) {
@@ -340,7 +358,7 @@ int cmd_solve(const std::string& job_path, const std::string& dir, const std::st
   P.finish("");
   const Fe_results& res = s.res;
   const Hertz_result& h = res.hertz;
-  std::cout << "gearquad solve: p_max " << res.p_max << " MPa (Hertz " << h.p_max << "), width " << res.width_fit
+  std::cout << "gearquad solve: " << (job.mirrored ? "left flanks driving (mirrored frame): " : "") << "p_max " << res.p_max << " MPa (Hertz " << h.p_max << "), width " << res.width_fit
             << " mm (Hertz " << 2 * h.half_width << "), von Mises " << res.von_mises_contact << " MPa at the contact, "
             << res.von_mises_fillet[0] << " MPa at the loaded fillet; wrote " << dir << "/results.json\n";
   return 0;
