@@ -200,7 +200,9 @@ Mesh_run run_mesh(const Job& job, const Tooth& tooth, const std::optional<Contac
   return run_mesh(job, tooth, run_base_mesh(job, tooth, o), contact, o);
 }
 
-Mesh_run run_mesh(const Job& job, const Run_options& o) {
+Mesh_run run_mesh(const Job& job_in, const Run_options& o) {
+  // A left-driving pair is meshed in the frame the model stages use: its mirror image (job.h).
+  const Job job = driving_frame_job(job_in);
   const Tooth tooth = make_tooth(job, o.gear);
   std::optional<Contact_result> contact;
   if (job.gears.size() >= 2 && job.centre_distance > 0.0) {
@@ -210,7 +212,9 @@ Mesh_run run_mesh(const Job& job, const Run_options& o) {
   return run_mesh(job, tooth, contact, o);
 }
 
-Fe_model make_pair_model(const Job& job, const Model_options& o, const Stage_progress& progress) {
+Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_progress& progress) {
+  // A left-driving job is modelled as its mirror image driven clockwise (job.h); idempotent.
+  const Job job = driving_frame_job(job_in);
   if (job.gears.size() < 2 || !(job.centre_distance > 0.0))
     throw Error("the job '" + job.path + "' describes no pair: give [gear2] and [pair] centre_distance");
   if (!(job.torque > 0.0)) throw Error("job key 'pair.torque' must be positive (N m on gear 1)");

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # gearquad model --driving-flanks (issue 12): the reversed deck of the asymmetric pair is the
 # deck of the pair with its flanks swapped by hand, report.json states the sense and the frame,
-# a bad value is a usage error naming the option, and the job key works as the option does.
+# a bad value is a usage error naming the option, the job key works as the option does, and
+# `gearquad mesh` of a left-driving job meshes the same mirror image.
 #   cli_sense.sh GEARQUAD DATA_DIR OUT_DIR
 set -u
 gq=$1 data=$2 out=$3
@@ -35,6 +36,18 @@ sed 's/^torque = 300.0$/torque = 300.0\ndriving_flanks = "left"/' "$data/pairs/a
 grep -q '^driving_flanks = "left"' "$out/left_key.toml" || fail "could not write the job with the key"
 "$gq" model "$out/left_key.toml" -o "$out/key" -q || fail "model of the job with driving_flanks = left"
 cmp -s "$out/key/model.inp" "$out/hand/model.inp" || fail "[pair] driving_flanks = left is not --driving-flanks left"
+# `gearquad mesh` of the left-driving job meshes the same mirror image (contact areas at its
+# right-flank contact), says so, and is not the forward job's mesh.
+for g in 1 2; do
+  "$gq" mesh "$out/left_key.toml" -o "$out/mesh_left$g" --gear $g -q || fail "mesh --gear $g of the job with driving_flanks = left"
+  "$gq" mesh "$data/pairs/asymmetric_20_35.toml" -o "$out/mesh_hand$g" --gear $g -q || fail "mesh --gear $g of the hand-swapped job"
+  cmp -s "$out/mesh_left$g/mesh.vtu" "$out/mesh_hand$g/mesh.vtu" || fail "mesh --gear $g of the left-driving job is not the hand-swapped job's"
+  grep -q '"frame": "mirrored' "$out/mesh_left$g/report.json" || fail "mesh report.json does not state the mirrored frame"
+done
+"$gq" mesh "$data/pairs/asymmetric_35_20.toml" -o "$out/mesh_right" -q || fail "mesh, default sense"
+cmp -s "$out/mesh_left1/mesh.vtu" "$out/mesh_right/mesh.vtu" && fail "the left-driving mesh is the forward mesh"
+msg=$("$gq" mesh "$out/left_key.toml" -o "$out/mesh_msg" 2>&1 >/dev/null) || fail "mesh of the left-driving job (not quiet)"
+[[ $msg == *mirror* ]] || fail "gearquad mesh does not say the left-driving job is meshed as its mirror image: $msg"
 sed 's/^torque = 300.0$/torque = 300.0\ndriving_flanks = "both"/' "$data/pairs/asymmetric_35_20.toml" > "$out/bad_key.toml"
 msg=$("$gq" model "$out/bad_key.toml" -o "$out/bad" -q 2>&1) && fail "driving_flanks = both accepted"
 [[ $msg == *"pair.driving_flanks"* ]] || fail "the job error does not name pair.driving_flanks: $msg"

@@ -130,8 +130,12 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   Progress P("mesh", quiet);
   nlohmann::ordered_json timing;
   auto t = P.begin("reading the job");
-  const Job job = read_job(job_path);
+  // A left-driving pair job is meshed as its mirror image, as `model` does (job.h).
+  const Job job = driving_frame_job(read_job(job_path));
   timing["job"] = P.done(t, "job read");
+  if (job.mirrored && !quiet)
+    std::fprintf(stderr, "gearquad: mesh: gear 1 drives through its left flanks ([pair] driving_flanks): the meshes are of the "
+                         "pair's mirror image (x -> -x), contact and loaded fillets on its right flanks (frame \"mirrored\")\n");
   if (method != "proposed" && method != "argyris") throw Error("--method " + method + ": use proposed or argyris");
   if (!compare.empty() && compare != "argyris") throw Error("--compare " + compare + ": the comparison mesher is argyris");
   o.refine = !no_refine;
@@ -191,6 +195,7 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   r["gear"] = o.gear;
   r["tooth"] = bm.section.tooth.description; // for profile CSVs with profile_fit: the fit's RMS and maximum deviation
   r["method"] = method;
+  if (job.mirrored) r["frame"] = "mirrored: the job's pair mirrored x -> -x (gear 1 drives through its left flanks)";
   r["teeth"] = bm.section.size();
   std::size_t nb = 0;
   for (Edge_index e : mesh.edges()) nb += mesh.is_border(e);

@@ -47,7 +47,8 @@ std::optional<Contact_result> job_contact(const Job& job, const Tooth& gear1, co
 
 /// Geometry -> decomposition -> seeds -> base mesh -> (contact, areas) -> refinement ->
 /// smoothing -> quality.
-/// Errors name the gear's parameters.
+/// Errors name the gear's parameters. A job whose gear 1 drives through its left flanks
+/// ([pair] driving_flanks = "left") is meshed as its mirror image (driving_frame_job, job.h).
 Mesh_run run_mesh(const Job& job, const Run_options& options);
 /// The same from the gear's tooth (make_tooth(job, options.gear)) and the pair's contact
 /// analysis (job_contact), made once by the caller.
@@ -76,7 +77,8 @@ double contact_element_size(double half_width, double curvature1, double curvatu
 /// meshes of about as many elements with options.method = "argyris"), then make_pair_model of
 /// fe_model.h. Throws Error naming the job key when the job has no pair or bad data.
 /// `progress` as in Run_options, for both gears' stages (the stage names prefixed "gear 1: ",
-/// "gear 2: ") and "pair analysis".
+/// "gear 2: ") and "pair analysis". A left-driving job is modelled as its mirror image driven
+/// clockwise (driving_frame_job, job.h): the model's meshes and contacts are of that image.
 Fe_model make_pair_model(const Job& job, const Model_options& options, const Stage_progress& progress = {});
 
 } // namespace gearquad
