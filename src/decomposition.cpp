@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <utility>
+#include <vector>
 
 namespace gearquad {
 namespace {
@@ -48,36 +49,52 @@ Vec2 meet_axis(const Vec2& p, const Vec2& u, const char* what) {
   throw Error(std::string("the normal at ") + what + " is parallel to the tooth axis Y_L: the decomposition needs it to cross the axis");
 }
 
-bool is_fillet(int c) { return c == 1 || c == 2 || c == 7 || c == 8; }
+// The smallest of side * x along c (side -1: the left fillet's distance from the axis Y_L): the
+// samples bracket each local minimum, bisection on the sign of the tangent's x (the derivative)
+// then finds it to rounding, so a neck between two samples is not missed by a sample's spacing.
+double smallest_half_width(const Curve& c, double side) {
+  const int n = 256;
+  std::vector<double> v(n + 1);
+  for (int i = 0; i <= n; ++i) v[i] = side * c.point(static_cast<double>(i) / n).x;
+  double best = *std::min_element(v.begin(), v.end());
+  for (int i = 1; i < n; ++i) {
+    if (!(v[i] <= v[i - 1] && v[i] <= v[i + 1])) continue;
+    double a = (i - 1.0) / n, b = (i + 1.0) / n;
+    if (!(side * c.tangent(a).x < 0 && side * c.tangent(b).x > 0)) continue;
+    for (int it = 0; it < 60 && b - a > 1e-15; ++it) {
+      const double m = 0.5 * (a + b);
+      (side * c.tangent(m).x < 0 ? a : b) = m;
+    }
+    best = std::min(best, side * c.point(0.5 * (a + b)).x);
+  }
+  return best;
+}
 
-// A fillet crossing an auxiliary line: the undercut fillets come so close below the tooth that
-// no patch fits between them (the tooth's neck; measured as the fillets' smallest half-widths
-// from the axis Y_L, negative where a fillet passes beyond it).
-// The fillets' smallest half-widths from the tooth axis (left, right): the neck below the tooth.
+// The fillets' smallest half-widths from the tooth axis (left, right): the neck below the
+// tooth, negative where a fillet passes beyond the axis.
 std::pair<double, double> neck_half_widths(const Tooth& t) {
-  double left = 1e300, right = 1e300;
-  for (const Vec2& p : t.curve(BC::left_fillet).polyline(256)) left = std::min(left, -p.x);
-  for (const Vec2& p : t.curve(BC::right_fillet).polyline(256)) right = std::min(right, p.x);
-  return {left, right};
+  return {smallest_half_width(t.curve(BC::left_fillet), -1.0), smallest_half_width(t.curve(BC::right_fillet), 1.0)};
 }
 
 // A neck below 0.15 module (a tooth from points: 1/15 of its height, the same for a standard
-// tooth) is what robustness_sweep.py confirms as pinched; a wider one is not the reason.
-bool is_pinched(const Tooth& t) {
-  const auto [left, right] = neck_half_widths(t);
-  const double limit = t.module > 0 ? 0.15 * t.module : (t.tip_radius - t.root_radius) / 15.0;
-  return left + right < limit;
-}
+// tooth) leaves no room for the patches below the fillets (Q11-Q13 crowd together, patch E
+// folds or crosses an auxiliary curve); robustness_sweep.py confirms it with its own trochoid.
+double neck_limit(const Tooth& t) { return t.module > 0 ? 0.15 * t.module : (t.tip_radius - t.root_radius) / 15.0; }
 
-std::string pinched_message(const Tooth& t, const std::string& where) {
+// Refuses a pinched tooth before any auxiliary point is placed: whether patches E-H fold
+// depends on the counts, the neck does not.
+void refuse_pinched(const Tooth& t) {
   const auto [left, right] = neck_half_widths(t);
-  char b[160];
-  std::snprintf(b, sizeof b, "%.4g mm (the fillets' smallest half-widths from the tooth axis %.4g + %.4g mm)",
-                left + right, left, right);
-  return "decomposition: the tooth is pinched: its undercut fillets leave a neck of " + std::string(b) +
-         ", too narrow for the patches below the fillets (" + where +
-         "); such a tooth cannot be meshed by the decomposition (nor carry load): raise the profile shift or "
-         "the number of teeth, or lower the fillet radius";
+  const double limit = neck_limit(t);
+  if (left + right >= limit) return;
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "%.4g mm (the fillets' smallest half-widths from the tooth axis %.4g + %.4g mm), below the %.4g mm "
+                "(%s) the patches below the fillets need",
+                left + right, left, right, limit, t.module > 0 ? "0.15 module" : "1/15 of the tooth height");
+  throw Error("decomposition: the tooth is pinched: its undercut fillets leave a neck of " + std::string(b) +
+              "; such a tooth cannot be meshed by the decomposition (nor carry load): raise the profile shift or "
+              "the number of teeth, or lower the fillet radius");
 }
 
 } // namespace
@@ -89,6 +106,7 @@ std::string point_name(int id) {
 }
 
 Decomposition decompose_tooth(const Tooth& t) {
+  refuse_pinched(t);
   Decomposition d;
   auto& X = d.points;
   for (int i = 1; i <= 8; ++i) X[i] = t.P[i];
@@ -193,7 +211,6 @@ Decomposition decompose_tooth(const Tooth& t) {
           }
           const std::string where = "curve c" + std::to_string(a) + " crosses curve c" + std::to_string(b) + " (near " +
                                     std::to_string(poly[a][i].x) + ", " + std::to_string(poly[a][i].y) + ")";
-          if ((is_fillet(a) || is_fillet(b)) && is_pinched(t)) throw Error(pinched_message(t, where));
           throw Error("decomposition: " + where + "; the auxiliary points Q9-Q16 do not split this tooth into valid patches");
         }
       }

@@ -108,3 +108,24 @@ TEST_CASE("decomposition: a pinched undercut tooth is refused naming its neck", 
                                               Catch::Contains("raise the profile shift"));
   }
 }
+
+// The robustness sweep's seed 3, design 327 (z 7, x -0.588): its fillets cross no auxiliary
+// curve, so the old check let it through and patch E folded in the base mesh; its neck (0.1186 m
+// by scripts/robustness_sweep.py's own trochoid: 2 x 0.576 mm) is below 0.15 m, so the
+// decomposition refuses it before placing any point. A neck just above the limit is not refused.
+TEST_CASE("decomposition: a pinched tooth is refused even where no fillet crosses an auxiliary curve", "[decomposition]") {
+  Rack_gear_params p;
+  p.module = 9.716;
+  p.teeth = 7;
+  p.flank = {Flank_params{23.33, 0.188}, Flank_params{23.33, 0.188}};
+  p.addendum_coef = 0.922;
+  p.dedendum_coef = 1.522;
+  p.profile_shift = -0.588;
+  p.thinning = 0.1126;
+  const Tooth t = make_rack_tooth(p);
+  CHECK_THROWS_WITH(decompose_tooth(t), Catch::Contains("the tooth is pinched") && Catch::Contains("neck of 1.152 mm") &&
+                                            Catch::Contains("0.576 + 0.576 mm") && Catch::Contains("1.457 mm (0.15 module)"));
+  // The same pinion with a larger shift: the neck grows past 0.15 m and the decomposition holds.
+  p.profile_shift = -0.45;
+  CHECK_NOTHROW(decompose_tooth(make_rack_tooth(p)));
+}
