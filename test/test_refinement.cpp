@@ -341,3 +341,13 @@ TEST_CASE("refinement: stretched elements take template 2 where no template-1 ce
     CHECK(run.refined->report.templates_upgraded > 0);
   }
 }
+
+// Stretched elements in a whole region (seed 5's design 668: a z 9 pinion with the paper's counts,
+// aspect 38 in patches C-F): each round of template-2 upgrades makes conflicts one element further
+// on, 98 passes in all; the old bound (64 passes with upgrades) dropped them and left 82 pieces
+// below the floor (0.033). Upgrades now go on while the leaves stay within 4 x the first pass's.
+TEST_CASE("refinement: template-2 upgrades across a stretched region converge above the shape floor", "[refinement]") {
+  const Mesh_run run = refine_reproducer("stretched_upgrades_converge_z9.toml");
+  check_floor(run);
+  CHECK(run.refined->report.templates_upgraded > 0);
+}

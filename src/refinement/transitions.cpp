@@ -19,11 +19,17 @@
 
 #include <algorithm>
 #include <deque>
+#include <string>
 
 namespace gearquad::detail {
 namespace {
 
-constexpr int max_passes = 96;
+// Every pass that does not end the loop splits a leaf or marks one upgraded, and leaves are
+// split only up to the finest level present, so the loop ends; the bounds cap its work. Upgrades
+// go on while the leaves stay within max_growth x the first pass's (seed 5's design 668, aspect
+// 38 root elements: 2.2 x after 98 passes, valid), then the passes finish without them.
+constexpr int max_passes = 512;
+constexpr std::size_t max_growth = 4;
 
 class Transition_pass {
 public:
@@ -257,9 +263,12 @@ std::size_t upgrade_stretched(Refiner& r, const std::vector<int>& leaves, const 
 std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choice, Refinement_report& report) {
   std::vector<char> upgraded;
   Key_map fits_memo{1024};
+  std::size_t first_leaves = 0, upgrades_off_at = 0;
   for (int pass = 0;; ++pass) {
-    if (pass > max_passes) throw Error("internal: hanging-node removal did not converge");
     std::vector<int> leaves = r.leaves();
+    if (pass == 0) first_leaves = leaves.size();
+    if (pass > max_passes || (upgrades_off_at > 0 && static_cast<std::size_t>(pass) > upgrades_off_at + max_passes / 4))
+      throw Error("internal: hanging-node removal did not converge after " + std::to_string(pass) + " passes");
     choice.assign(r.cells.size(), Template_choice{});
     int max_level = 0;
     for (int ci : leaves) max_level = std::max(max_level, r.cells[ci].level);
@@ -268,8 +277,10 @@ std::vector<int> choose_templates(Refiner& r, std::vector<Template_choice>& choi
     std::vector<int> conflicts;
     std::vector<char> in_conflict(r.cells.size(), 0);
     // Upgrades can keep making conflicts (template 2 splits the edges of coarser neighbours); past
-    // 64 passes the rest go on without them and the shape floor check reports what is left.
-    const bool upgrades_on = pass < 64;
+    // the growth bound the rest go on without them and the shape floor check reports what is left.
+    if (upgrades_off_at == 0 && (leaves.size() > max_growth * first_leaves || pass >= max_passes / 2))
+      upgrades_off_at = static_cast<std::size_t>(pass);
+    const bool upgrades_on = upgrades_off_at == 0;
     if (!upgrades_on && report.templates_upgraded > 0) {
       upgraded.assign(upgraded.size(), 0); // the earlier upgrades are dropped: the report says none
       report.templates_upgraded = 0;
