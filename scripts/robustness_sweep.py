@@ -724,11 +724,13 @@ def replay(args):
 # ----------------------------------------------------------------------------------------------
 
 
-def table(results, designs, seconds, jobs):
+def table(results, designs, seconds, jobs, seed=None, first=0):
+    """The README's table: designs, runs, valid, legitimate errors and defects by kind, run time."""
     c = collections.Counter((r["cls"], r["kind"]) for r in results)
     runs = len(results)
     valid = sum(v for (cl, _), v in c.items() if cl == "valid")
-    lines = ["| | count |", "|---|---|", f"| designs | {designs} |", f"| runs (both gears; `model` on a share) | {runs} |",
+    drawn = f" (seed {seed}, designs {first}-{first + designs - 1})" if seed is not None else ""
+    lines = ["| | count |", "|---|---|", f"| designs{drawn} | {designs} |", f"| runs (both gears; `model` on a share) | {runs} |",
              f"| valid | {valid} |"]
     for cl, title in (("legitimate", "legitimate error"), ("defect", "defect")):
         kinds = sorted(((k, v) for (x, k), v in c.items() if x == cl), key=lambda kv: -kv[1])
@@ -736,7 +738,7 @@ def table(results, designs, seconds, jobs):
         lines.append(f"| {title}s | {total} |")
         for k, v in kinds:
             lines.append(f"| &nbsp;&nbsp;{title}: {k} | {v} |")
-    lines.append(f"| run time | {seconds:.0f} s wall on {jobs} jobs |")
+    lines.append(f"| run time | {seconds:.0f} s wall on {jobs} job{'s' if jobs != 1 else ''} |")
     return "\n".join(lines)
 
 
@@ -785,7 +787,7 @@ def main():
     with open(os.path.join(args.out, "results.jsonl"), "w") as f:
         for r in results:
             f.write(json.dumps(r) + "\n")
-    t = table(results, len(designs), secs, args.jobs)
+    t = table(results, len(designs), secs, args.jobs, args.seed, args.first)
     print(t)
     if args.table:
         with open(args.table, "w") as f:
