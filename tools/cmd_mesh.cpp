@@ -29,6 +29,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <thread>
 
 namespace gearquad::cli {
@@ -157,7 +158,33 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   const Mesh& mesh = use_argyris ? *argyris : run.mesh();
   const Quality_summary& quality = use_argyris ? *argyris_quality : run.quality;
   t = P.begin("checking the mesh");
-  const Validity v = check_mesh(mesh, quality); // its inverted quads counted by compute_quality
+  // The shape floor only reads the mesh: measured on a second thread beside the validity check
+  // (its result is used only once the mesh is valid).
+  Shape_floor shape;
+  std::exception_ptr shape_error;
+  std::thread shape_thread;
+  auto measure_shape = [&] {
+    try {
+      shape = check_shape_floor(mesh);
+    } catch (...) {
+      shape_error = std::current_exception();
+    }
+  };
+  if (std::thread::hardware_concurrency() > 1 && !one_thread()) {
+    try {
+      shape_thread = std::thread(measure_shape);
+    } catch (const std::system_error&) {
+    }
+  }
+  Validity v;
+  try {
+    v = check_mesh(mesh, quality); // its inverted quads counted by compute_quality
+  } catch (...) {
+    if (shape_thread.joinable()) shape_thread.join();
+    throw;
+  }
+  if (shape_thread.joinable()) shape_thread.join();
+  else measure_shape();
   timing["validity"] = P.done(t, "validity checked");
   if (v.inverted || !v.conformal) {
     const bool base_ok = !use_argyris && run.refined && [&] { const Validity b = check_mesh(run.base.mesh); return b.conformal && !b.inverted; }();
@@ -165,7 +192,7 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
                 (base_ok ? " (the base mesh is valid: the refinement made them; --no-refine meshes this gear)" : ""));
   }
   // No element below the shape floor at exit 0: say which stage made it.
-  const Shape_floor shape = check_shape_floor(mesh);
+  if (shape_error) std::rethrow_exception(shape_error);
   if (shape.below) {
     const std::string counts = "try another mesh.nseg, leave out mesh.counts_per_nseg, or give mesh.divisions";
     std::string why;

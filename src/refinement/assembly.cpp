@@ -2,12 +2,103 @@
 // straight into a Surface_mesh with the gq_ maps. Vertices are added when an element first
 // uses them, so only nodes of final elements become vertices.
 #include "detail/refiner.h"
-#include "detail/quad_builder.h"
 #include "gearquad/error.h"
 #include "gearquad/quality.h"
 
 namespace gearquad::detail {
 namespace {
+
+// The halfedge structure of the quads in plain arrays, copied into the Surface_mesh once at the
+// end (Surface_mesh::add_vertex, add_edge and add_face push one element onto every property
+// array each, about half of the assembly's instructions at 10^6 elements). The numbering is
+// detail::Quad_builder's: edge e is halfedges 2e (its first use's direction) and 2e + 1, in the
+// order of first use; border cycles and vertex halfedges as its finish().
+class Halfedge_table {
+public:
+  Halfedge_table(std::size_t vertices, std::size_t halfedges) : out_head_(vertices, -1) {
+    target_.reserve(halfedges);
+    next_.reserve(halfedges);
+    face_.reserve(halfedges);
+    out_next_.reserve(halfedges);
+  }
+  /// Adds the quad v0 v1 v2 v3 as face `f` (counter-clockwise); false when an edge already has a
+  /// face on this side (the face would overlap another or run clockwise).
+  bool add(const std::array<int, 4>& v, int f) {
+    std::array<int, 4> h;
+    for (int k = 0; k < 4; ++k) {
+      h[k] = halfedge(v[k], v[(k + 1) % 4]);
+      if (face_[h[k]] >= 0) return false;
+    }
+    for (int k = 0; k < 4; ++k) {
+      face_[h[k]] = f;
+      next_[h[k]] = h[(k + 1) % 4];
+    }
+    face_halfedge_.push_back(h[3]); // ends at v0, as Euler::add_face leaves it
+    return true;
+  }
+  /// Border cycles and vertex halfedges, then everything into `m` (vertices and faces already
+  /// there). Throws on a non-manifold vertex.
+  void finish(Mesh& m) {
+    const std::size_t nh = target_.size(), nv = m.number_of_vertices();
+    std::vector<int> border_out(nv, -1), vertex_halfedge(nv, -1);
+    for (std::size_t i = 0; i < nh; ++i) {
+      if (face_[i] >= 0) continue;
+      int& slot = border_out[target_[i ^ 1]];
+      if (slot >= 0)
+        throw Error("internal: vertex " + std::to_string(target_[i ^ 1]) +
+                    " joins two separate parts of the boundary (non-manifold mesh)");
+      slot = static_cast<int>(i);
+    }
+    for (std::size_t i = 0; i < nh; ++i) {
+      const int t = target_[i];
+      if (face_[i] < 0) {
+        next_[i] = border_out[t];
+        vertex_halfedge[t] = static_cast<int>(i);
+      } else if (vertex_halfedge[t] < 0) {
+        vertex_halfedge[t] = static_cast<int>(i);
+      }
+    }
+    std::vector<int>().swap(out_next_);
+    std::vector<int>().swap(out_head_);
+    m.resize(static_cast<Mesh::size_type>(nv), static_cast<Mesh::size_type>(nh / 2), m.number_of_faces());
+    using H = Halfedge_index;
+    auto idx = [](int i) { return static_cast<Mesh::size_type>(i); };
+    for (std::size_t i = 0; i < nh; ++i) {
+      const H h(idx(static_cast<int>(i)));
+      m.set_target(h, Vertex_index(idx(target_[i])));
+      m.set_next(h, H(idx(next_[i])));
+      if (face_[i] >= 0) m.set_face(h, Face_index(idx(face_[i])));
+    }
+    for (std::size_t v = 0; v < nv; ++v)
+      if (vertex_halfedge[v] >= 0) m.set_halfedge(Vertex_index(idx(static_cast<int>(v))), H(idx(vertex_halfedge[v])));
+    for (std::size_t f = 0; f < face_halfedge_.size(); ++f)
+      m.set_halfedge(Face_index(idx(static_cast<int>(f))), H(idx(face_halfedge_[f])));
+  }
+
+private:
+  std::vector<int> target_, next_, face_; // per halfedge; face -1 on the border
+  std::vector<int> out_head_;             // per vertex: first halfedge leaving it, chained by out_next_
+  std::vector<int> out_next_;             // per halfedge
+  std::vector<int> face_halfedge_;        // per face
+
+  // The halfedge a -> b, made with its opposite when the edge is new.
+  int halfedge(int a, int b) {
+    const std::size_t need = static_cast<std::size_t>(std::max(a, b)) + 1;
+    if (need > out_head_.size()) out_head_.resize(2 * need, -1);
+    for (int e = out_head_[a]; e >= 0; e = out_next_[e])
+      if (target_[e] == b) return e;
+    const int h = static_cast<int>(target_.size());
+    target_.push_back(b);
+    target_.push_back(a);
+    next_.resize(h + 2, -1);
+    face_.resize(h + 2, -1);
+    out_next_.push_back(out_head_[a]);
+    out_head_[a] = h;
+    out_next_.push_back(out_head_[b]);
+    out_head_[b] = h + 1;
+    return h;
+  }
+};
 
 // Counts of the subdivided mesh before the templates (hanging nodes included).
 void count_subdivided(Refiner& r, const std::vector<int>& leaves, Refinement_report& report) {
@@ -24,8 +115,10 @@ void count_subdivided(Refiner& r, const std::vector<int>& leaves, Refinement_rep
 
 class Assembler {
 public:
+  // `m` has nv_max vertices (an upper bound, cut to the used ones at finish()) and exactly the
+  // faces that will be emitted, so that the maps are written in place.
   Assembler(Refiner& r, Mesh& m, const Gear_maps& maps, std::size_t nv_max, std::size_t nfaces, Refinement_report& rep)
-      : r_(r), m_(m), M_(maps), builder_(m, nv_max, 2 * (nv_max + nfaces + 1)), vid_(nv_max, -1), report_(rep) {
+      : r_(r), m_(m), M_(maps), table_(nv_max, 2 * (nv_max + nfaces + 1)), vid_(nv_max, -1), report_(rep) {
     order_.reserve(nv_max);
   }
 
@@ -72,35 +165,46 @@ public:
   }
 
   void finish() {
-    builder_.finish();
+    grow(order_.size(), faces_); // down to what was used
+    table_.finish(m_);
     tag_boundary();
   }
 
 private:
+  // Vertices and faces are made ahead (the counts are upper bounds) and cut at the end.
+  void grow(std::size_t vertices, std::size_t faces) {
+    m_.resize(static_cast<Mesh::size_type>(vertices), 0, static_cast<Mesh::size_type>(faces));
+  }
+
   Refiner& r_;
   Mesh& m_;
   const Gear_maps& M_;
-  Quad_builder builder_;
+  Halfedge_table table_;
+  std::size_t faces_ = 0;  // faces emitted
   std::vector<int> vid_;   // vertex of each node, or -1
   std::vector<int> order_; // node of each vertex
   Refinement_report& report_;
 
-  Vertex_index vertex(int n, int face, const Dyadic& d) {
+  int vertex(int n, int face, const Dyadic& d) {
     if (static_cast<std::size_t>(n) >= vid_.size()) vid_.resize(2 * n + 1, -1);
     if (vid_[n] < 0) {
+      if (order_.size() >= m_.number_of_vertices()) grow(2 * order_.size() + 16, m_.number_of_faces());
       vid_[n] = static_cast<int>(order_.size());
       order_.push_back(n);
-      const Vertex_index v = m_.add_vertex(Point_3(r_.pos[n].x, r_.pos[n].y, 0.0));
+      const Vertex_index v(static_cast<Mesh::size_type>(vid_[n]));
+      m_.point(v) = Point_3(r_.pos[n].x, r_.pos[n].y, 0.0);
       r_.node_maps(n, face, d[0], d[1], M_.logical[v], M_.boundary[v]);
     }
-    return Vertex_index(static_cast<Mesh::size_type>(vid_[n]));
+    return vid_[n];
   }
 
   void emit(const Cell& c, const std::array<int, 4>& n, const std::array<Dyadic, 4>& d, int level, int transition) {
     const std::array<Vec2, 4> pts{r_.pos[n[0]], r_.pos[n[1]], r_.pos[n[2]], r_.pos[n[3]]};
-    const Face_index f = builder_.add({vertex(n[0], c.face, d[0]), vertex(n[1], c.face, d[1]), vertex(n[2], c.face, d[2]),
-                                       vertex(n[3], c.face, d[3])});
-    if (f == Mesh::null_face()) throw Error("internal: refined element could not be added conformally");
+    const std::array<int, 4> vs{vertex(n[0], c.face, d[0]), vertex(n[1], c.face, d[1]), vertex(n[2], c.face, d[2]),
+                                vertex(n[3], c.face, d[3])};
+    if (faces_ >= m_.number_of_faces()) grow(m_.number_of_vertices(), 2 * faces_ + 16);
+    if (!table_.add(vs, static_cast<int>(faces_))) throw Error("internal: refined element could not be added conformally");
+    const Face_index f(static_cast<Mesh::size_type>(faces_++));
     const Face_info& fi = r_.faces[c.face];
     M_.patch[f] = fi.patch;
     M_.tooth[f] = fi.tooth;
@@ -147,7 +251,7 @@ Mesh assemble_refined_mesh(Refiner& r, const std::vector<int>& leaves, const std
     ntemplates += kind != 0;
   }
   const std::size_t nv_max = r.pos.size() + 2 * ntemplates;
-  m.reserve(nv_max, nv_max + nfaces + 1, nfaces);
+  m.resize(static_cast<Mesh::size_type>(nv_max), 0, static_cast<Mesh::size_type>(nfaces));
   Assembler a(r, m, M, nv_max, nfaces, report);
   for (int ci : leaves) a.leaf(ci, choice[ci]);
   a.finish();
