@@ -2,8 +2,11 @@
 // straight into a Surface_mesh with the gq_ maps. Vertices are added when an element first
 // uses them, so only nodes of final elements become vertices.
 #include "detail/refiner.h"
+#include "detail/side_work.h"
 #include "gearquad/error.h"
 #include "gearquad/quality.h"
+
+#include <optional>
 
 namespace gearquad::detail {
 namespace {
@@ -36,8 +39,9 @@ public:
     face_halfedge_.push_back(h[3]); // ends at v0, as Euler::add_face leaves it
     return true;
   }
-  /// Border cycles and vertex halfedges, then everything into `m` (vertices and faces already
-  /// there). Throws on a non-manifold vertex.
+  std::size_t edges() const { return target_.size() / 2; }
+  /// Border cycles and vertex halfedges, then everything into `m` (which already has the
+  /// vertices, edges and faces). Throws on a non-manifold vertex.
   void finish(Mesh& m) {
     const std::size_t nh = target_.size(), nv = m.number_of_vertices();
     std::vector<int> border_out(nv, -1), vertex_halfedge(nv, -1);
@@ -60,7 +64,6 @@ public:
     }
     std::vector<int>().swap(out_next_);
     std::vector<int>().swap(out_head_);
-    m.resize(static_cast<Mesh::size_type>(nv), static_cast<Mesh::size_type>(nh / 2), m.number_of_faces());
     using H = Halfedge_index;
     auto idx = [](int i) { return static_cast<Mesh::size_type>(i); };
     for (std::size_t i = 0; i < nh; ++i) {
@@ -90,8 +93,10 @@ private:
     const int h = static_cast<int>(target_.size());
     target_.push_back(b);
     target_.push_back(a);
-    next_.resize(h + 2, -1);
-    face_.resize(h + 2, -1);
+    next_.push_back(-1);
+    next_.push_back(-1);
+    face_.push_back(-1);
+    face_.push_back(-1);
     out_next_.push_back(out_head_[a]);
     out_head_[a] = h;
     out_next_.push_back(out_head_[b]);
@@ -113,34 +118,37 @@ void count_subdivided(Refiner& r, const std::vector<int>& leaves, Refinement_rep
   report.subdivided_nodes = nodes;
 }
 
+// Two passes over the leaves. The first, in order, makes the vertices (first use), the
+// template centres and the halfedge table; the second writes each face's maps, which depend
+// only on its leaf, its nodes and the positions the first pass left, so its two halves run on
+// two threads (detail::Side_work), beside the copy of the table into the mesh.
 class Assembler {
 public:
-  // `m` has nv_max vertices (an upper bound, cut to the used ones at finish()) and exactly the
-  // faces that will be emitted, so that the maps are written in place.
+  // `m` has nv_max vertices and nfaces faces (upper bounds, cut to the used ones at finish()),
+  // so that the maps are written in place.
   Assembler(Refiner& r, Mesh& m, const Gear_maps& maps, std::size_t nv_max, std::size_t nfaces, Refinement_report& rep)
       : r_(r), m_(m), M_(maps), table_(nv_max, 2 * (nv_max + nfaces + 1)), vid_(nv_max, -1), report_(rep) {
     order_.reserve(nv_max);
   }
 
+  // First pass over one leaf.
   void leaf(int ci, const Template_choice& tc) {
-    const Cell c = r_.cells[ci];
-    std::array<std::uint32_t, 4> U, V;
-    r_.corners(c, U, V);
-    auto cor = [&](int k) { return Dyadic{U[k % 4], V[k % 4]}; };
-    const Face_info& fi = r_.faces[c.face];
-    const int level = fi.level + c.level;
+    const Cell& c = r_.cells[ci];
     if (tc.kind == 0) {
-      // An input face left whole keeps its transition flag.
-      emit(c, c.nodes, {cor(0), cor(1), cor(2), cor(3)}, level, c.level == 0 ? fi.transition : 0);
+      std::array<Dyadic, 4> d;
+      corner_dyadics(c, d);
+      add_face(c, c.nodes, d);
       return;
     }
     // Corners come from the leaf (one may be its parent's centre, which has no key); edge
     // midpoints and the centre by key, shared with the neighbours.
+    std::array<Dyadic, 4> cor;
+    corner_dyadics(c, cor);
     auto ids = [&](const std::array<Dyadic, 4>& d) {
       std::array<int, 4> n{};
       for (int k = 0; k < 4; ++k) {
         int corner = -1;
-        for (int q = 0; q < 4; ++q) if (d[k] == cor(q)) corner = q;
+        for (int q = 0; q < 4; ++q) if (d[k] == cor[q]) corner = q;
         n[k] = corner >= 0 ? c.nodes[corner] : r_.node(c.face, d[k][0], d[k][1]);
       }
       return n;
@@ -148,7 +156,6 @@ public:
     std::array<std::array<Dyadic, 4>, 4> d;
     std::array<int, 4> at;
     const int pieces = template_layout(c, tc, d, at);
-    const int lvl = tc.kind == 2 ? level + 1 : level;
     if (tc.kind == 2) ++report_.template2;
     else { ++report_.template1; ++report_.template1_by_corner[tc.corner]; }
     std::array<std::array<int, 4>, 4> n{};
@@ -161,29 +168,63 @@ public:
       for (int k = 0; k < 4; ++k) T.q[p][k] = r_.pos[n[p][k]];
     const Centre_fit fit = fit_template_centre(T, r_.pos[centre]);
     if (fit.moved) { r_.pos[centre] = fit.at; ++report_.template_centres_moved; }
-    for (int p = 0; p < pieces; ++p) emit(c, n[p], d[p], lvl, tc.kind);
+    for (int p = 0; p < pieces; ++p) add_face(c, n[p], d[p]);
+    template_nodes_.push_back(n);
   }
 
-  void finish() {
-    grow(order_.size(), faces_); // down to what was used
+  // After the first pass: the maps of every face (leaves[from, to) on a second thread, from
+  // its first face and template there, as the first pass counted them), the table into the mesh.
+  void finish(const std::vector<int>& leaves, const std::vector<Template_choice>& choice) {
+    const std::size_t nl = leaves.size(), half = nl / 2;
+    std::size_t face_at_half = 0, template_at_half = 0;
+    for (std::size_t i = 0; i < half; ++i) {
+      const int kind = choice[leaves[i]].kind;
+      face_at_half += kind == 0 ? 1 : template_layout_count(r_.cells[leaves[i]], choice[leaves[i]]);
+      template_at_half += kind != 0;
+    }
+    m_.resize(static_cast<Mesh::size_type>(order_.size()), static_cast<Mesh::size_type>(table_.edges()),
+              static_cast<Mesh::size_type>(faces_)); // down to what was used; nothing resizes after this
+    std::vector<std::size_t> by_level_2;
+    const bool two = nl >= 20000 && Side_work::parallel();
+    std::optional<Side_work> second;
+    if (two)
+      second.emplace(Stage_progress{}, [&](const Stage_progress&) {
+        face_maps(leaves, choice, half, nl, face_at_half, template_at_half, by_level_2);
+      });
     table_.finish(m_);
     tag_boundary();
+    face_maps(leaves, choice, 0, half, 0, 0, report_.elements_by_level);
+    if (two) second->join();
+    else face_maps(leaves, choice, half, nl, face_at_half, template_at_half, by_level_2);
+    auto& by_level = report_.elements_by_level;
+    if (by_level_2.size() > by_level.size()) by_level.resize(by_level_2.size(), 0);
+    for (std::size_t l = 0; l < by_level_2.size(); ++l) by_level[l] += by_level_2[l];
   }
 
 private:
-  // Vertices and faces are made ahead (the counts are upper bounds) and cut at the end.
-  void grow(std::size_t vertices, std::size_t faces) {
-    m_.resize(static_cast<Mesh::size_type>(vertices), 0, static_cast<Mesh::size_type>(faces));
-  }
-
   Refiner& r_;
   Mesh& m_;
   const Gear_maps& M_;
   Halfedge_table table_;
-  std::size_t faces_ = 0;  // faces emitted
+  std::size_t faces_ = 0;  // faces made by the first pass
   std::vector<int> vid_;   // vertex of each node, or -1
   std::vector<int> order_; // node of each vertex
+  std::vector<std::array<std::array<int, 4>, 4>> template_nodes_; // nodes of each template's pieces
   Refinement_report& report_;
+
+  static void corner_dyadics(const Cell& c, std::array<Dyadic, 4>& d) {
+    const std::uint32_t s = ONE >> c.level, u0 = c.i * s, v0 = c.j * s;
+    d = {Dyadic{u0, v0}, Dyadic{u0 + s, v0}, Dyadic{u0 + s, v0 + s}, Dyadic{u0, v0 + s}};
+  }
+  static int template_layout_count(const Cell& c, Template_choice tc) {
+    std::array<std::array<Dyadic, 4>, 4> d;
+    std::array<int, 4> at;
+    return template_layout(c, tc, d, at);
+  }
+  // Vertices and faces are made ahead (the counts are upper bounds) and cut at the end.
+  void grow(std::size_t vertices, std::size_t faces) {
+    m_.resize(static_cast<Mesh::size_type>(vertices), 0, static_cast<Mesh::size_type>(faces));
+  }
 
   int vertex(int n, int face, const Dyadic& d) {
     if (static_cast<std::size_t>(n) >= vid_.size()) vid_.resize(2 * n + 1, -1);
@@ -198,13 +239,40 @@ private:
     return vid_[n];
   }
 
-  void emit(const Cell& c, const std::array<int, 4>& n, const std::array<Dyadic, 4>& d, int level, int transition) {
-    const std::array<Vec2, 4> pts{r_.pos[n[0]], r_.pos[n[1]], r_.pos[n[2]], r_.pos[n[3]]};
+  void add_face(const Cell& c, const std::array<int, 4>& n, const std::array<Dyadic, 4>& d) {
     const std::array<int, 4> vs{vertex(n[0], c.face, d[0]), vertex(n[1], c.face, d[1]), vertex(n[2], c.face, d[2]),
                                 vertex(n[3], c.face, d[3])};
     if (faces_ >= m_.number_of_faces()) grow(m_.number_of_vertices(), 2 * faces_ + 16);
     if (!table_.add(vs, static_cast<int>(faces_))) throw Error("internal: refined element could not be added conformally");
-    const Face_index f(static_cast<Mesh::size_type>(faces_++));
+    ++faces_;
+  }
+
+  // Second pass over leaves[from, to): their faces from `face` on, their templates from `tmpl` on.
+  void face_maps(const std::vector<int>& leaves, const std::vector<Template_choice>& choice, std::size_t from,
+                 std::size_t to, std::size_t face, std::size_t tmpl, std::vector<std::size_t>& by_level) const {
+    for (std::size_t i = from; i < to; ++i) {
+      const Cell& c = r_.cells[leaves[i]];
+      const Template_choice tc = choice[leaves[i]];
+      const Face_info& fi = r_.faces[c.face];
+      const int level = fi.level + c.level;
+      if (tc.kind == 0) {
+        std::array<Dyadic, 4> d;
+        corner_dyadics(c, d);
+        // An input face left whole keeps its transition flag.
+        face_map(face++, c, c.nodes, d, level, c.level == 0 ? fi.transition : 0, by_level);
+        continue;
+      }
+      std::array<std::array<Dyadic, 4>, 4> d;
+      std::array<int, 4> at;
+      const int pieces = template_layout(c, tc, d, at);
+      const auto& n = template_nodes_[tmpl++];
+      for (int p = 0; p < pieces; ++p) face_map(face++, c, n[p], d[p], tc.kind == 2 ? level + 1 : level, tc.kind, by_level);
+    }
+  }
+
+  void face_map(std::size_t face, const Cell& c, const std::array<int, 4>& n, const std::array<Dyadic, 4>& d, int level,
+                int transition, std::vector<std::size_t>& by_level) const {
+    const Face_index f(static_cast<Mesh::size_type>(face));
     const Face_info& fi = r_.faces[c.face];
     M_.patch[f] = fi.patch;
     M_.tooth[f] = fi.tooth;
@@ -213,8 +281,7 @@ private:
     Corner_logical cl;
     for (int k = 0; k < 4; ++k) cl.uv[k] = r_.logical_at(c.face, d[k][0], d[k][1]);
     M_.corners[f] = cl;
-    M_.quality[f] = quad_oddy(pts);
-    auto& by_level = report_.elements_by_level;
+    M_.quality[f] = quad_oddy({r_.pos[n[0]], r_.pos[n[1]], r_.pos[n[2]], r_.pos[n[3]]});
     if (static_cast<std::size_t>(level) >= by_level.size()) by_level.resize(level + 1, 0);
     ++by_level[level];
   }
@@ -254,7 +321,7 @@ Mesh assemble_refined_mesh(Refiner& r, const std::vector<int>& leaves, const std
   m.resize(static_cast<Mesh::size_type>(nv_max), 0, static_cast<Mesh::size_type>(nfaces));
   Assembler a(r, m, M, nv_max, nfaces, report);
   for (int ci : leaves) a.leaf(ci, choice[ci]);
-  a.finish();
+  a.finish(leaves, choice);
   report.new_elements_templates = m.number_of_faces() - report.subdivided_elements;
   report.new_nodes_templates = m.number_of_vertices() - report.subdivided_nodes;
   return m;
