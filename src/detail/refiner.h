@@ -66,6 +66,12 @@ struct Refiner {
   std::size_t balanced_upto = 0;          // split_log entries the balance has seen
   mutable std::vector<std::array<std::uint32_t, 3>> alias_buf;
   mutable std::vector<int> touch_buf;
+  // While `defer_positions`, new face and edge nodes get their patch-map point later, from
+  // flush_positions() (refinement/subdivision.cpp), which evaluates them in two halves on two
+  // threads: the subdivision reads positions only a generation of cells later.
+  struct Pending { int id, face; std::uint32_t U, V; };
+  bool defer_positions = false;
+  std::vector<Pending> pending;
 
   Refiner(const Gear_model& model, const Mesh& input);
 
@@ -111,7 +117,7 @@ struct Refiner {
       origin.push_back(-2 - static_cast<int>(v.idx()));
       return id;
     }
-    pos.push_back(tfi_point(f, U, V));
+    place(id, f, U, V);
     origin.push_back(edge);
     return id;
   }
@@ -119,9 +125,15 @@ struct Refiner {
   // get it here) and nothing looks it up by key: it skips the node table.
   int centre_node(int f, std::uint32_t U, std::uint32_t V) {
     const int id = static_cast<int>(pos.size());
-    pos.push_back(tfi_point(f, U, V));
+    place(id, f, U, V);
     origin.push_back(-1);
     return id;
+  }
+  // The position of new node `id` (= pos.size()), now or, while deferred, at the next flush.
+  void place(int id, int f, std::uint32_t U, std::uint32_t V) {
+    if (!defer_positions) { pos.push_back(tfi_point(f, U, V)); return; }
+    pos.push_back({0.0, 0.0});
+    pending.push_back({id, f, U, V});
   }
   Vec2 tfi_point(int f, std::uint32_t U, std::uint32_t V) const {
     const Face_info& fi = faces[f];
@@ -189,6 +201,8 @@ struct Refiner {
   Boundary_param boundary_param(const Face_info& fi, const std::array<double, 2>& lg) const;
 
   // --- refinement/subdivision.cpp ---
+  /// The positions of the pending nodes (the same doubles as evaluated at once).
+  void flush_positions();
   void split(int ci);
   /// Splits leaves while `needs_split` asks, then balances; returns the balance splits.
   std::size_t subdivide(const Split_test& needs_split);

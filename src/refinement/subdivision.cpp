@@ -1,6 +1,7 @@
 // Phase 1 of the local refinement: quadtree subdivision where the areas and fields ask for it,
 // then strong 2:1 balance (paper §3.1).
 #include "detail/refiner.h"
+#include "detail/side_work.h"
 #include "gearquad/error.h"
 
 #include <deque>
@@ -35,18 +36,49 @@ void Refiner::split(int ci) {
   cells[first + 3].nodes = {left, centre, top, pn[3]};
 }
 
+void Refiner::flush_positions() {
+  auto eval = [this](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) pos[pending[i].id] = tfi_point(pending[i].face, pending[i].U, pending[i].V);
+  };
+  const std::size_t n = pending.size(), half = n / 2;
+  if (n >= 20000 && Side_work::parallel()) {
+    Side_work second({}, [&](const Stage_progress&) { eval(half, n); });
+    eval(0, half);
+    second.join();
+  } else {
+    eval(0, n);
+  }
+  pending.clear();
+}
+
+// Breadth first: the cells of one generation are tested (their corners' positions made by the
+// previous generation's splits, flushed before), their children queued for the next.
 std::size_t Refiner::subdivide(const Split_test& needs_split) {
   std::deque<int> work;
   for (std::size_t ci = 0; ci < cells.size(); ++ci) if (cells[ci].child < 0) work.push_back(static_cast<int>(ci));
-  while (!work.empty()) {
-    const int ci = work.front();
-    work.pop_front();
-    if (cells[ci].child >= 0) continue;
-    if (!needs_split(quad_of(cells[ci]), absolute_level(cells[ci]))) continue;
-    split(ci);
-    for (int k = 0; k < 4; ++k) work.push_back(cells[ci].child + k);
+  struct Deferred { // positions deferred within this call, also when a test throws
+    Refiner& r;
+    explicit Deferred(Refiner& r_) : r(r_) { r.defer_positions = true; }
+    ~Deferred() { r.defer_positions = false; }
+  };
+  std::size_t splits = 0;
+  {
+    const Deferred deferred(*this);
+    while (!work.empty()) {
+      flush_positions();
+      for (std::size_t round = work.size(); round > 0; --round) {
+        const int ci = work.front();
+        work.pop_front();
+        if (cells[ci].child >= 0) continue;
+        if (!needs_split(quad_of(cells[ci]), absolute_level(cells[ci]))) continue;
+        split(ci);
+        for (int k = 0; k < 4; ++k) work.push_back(cells[ci].child + k);
+      }
+    }
+    splits = balance(); // reads no position
   }
-  return balance();
+  flush_positions();
+  return splits;
 }
 
 // Strong 2:1 balance as a ripple over the cells split since the last call: the children of a
