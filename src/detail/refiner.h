@@ -159,14 +159,16 @@ struct Refiner {
     const auto n = corner_nodes(c);
     return {pos[n[0]], pos[n[1]], pos[n[2]], pos[n[3]]};
   }
-  // Leaves of face f whose closed square contains (U, V).
-  void leaves_at(int f, std::uint32_t U, std::uint32_t V, std::vector<int>& out) const {
+  // Leaves of face f whose closed square contains (U, V); with `below`, only those of depth
+  // below it (in the same order: the subtrees left out hold only deeper leaves).
+  void leaves_at(int f, std::uint32_t U, std::uint32_t V, std::vector<int>& out, int below = max_depth + 1) const {
     int stack[4 * max_depth + 8];
     int top = 0;
     stack[top++] = root[f];
     while (top > 0) {
       const int ci = stack[--top];
       const Cell& c = cells[ci];
+      if (c.level >= below) continue;
       const std::uint32_t s = ONE >> c.level, u0 = c.i * s, v0 = c.j * s;
       if (U < u0 || U > u0 + s || V < v0 || V > v0 + s) continue;
       if (c.child < 0) out.push_back(ci);
@@ -193,7 +195,7 @@ struct Refiner {
 
   // --- refinement/refiner.cpp ---
   void aliases(int f, std::uint32_t U, std::uint32_t V, std::vector<std::array<std::uint32_t, 3>>& out) const;
-  void leaves_touching(int f, std::uint32_t U, std::uint32_t V, std::vector<int>& out) const;
+  void leaves_touching(int f, std::uint32_t U, std::uint32_t V, std::vector<int>& out, int below = max_depth + 1) const;
   std::vector<int> leaves() const;
   int same_level_across(int ci, int k) const;
   Across across(int ci, int k) const;

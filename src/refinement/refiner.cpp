@@ -91,11 +91,11 @@ void Refiner::aliases(int f, std::uint32_t U, std::uint32_t V, std::vector<std::
   }
 }
 
-// All leaves touching the point (f, U, V), across input faces.
-void Refiner::leaves_touching(int f, std::uint32_t U, std::uint32_t V, std::vector<int>& out) const {
+// All leaves touching the point (f, U, V), across input faces (of depth below `below`).
+void Refiner::leaves_touching(int f, std::uint32_t U, std::uint32_t V, std::vector<int>& out, int below) const {
   out.clear();
   aliases(f, U, V, alias_buf);
-  for (const auto& a : alias_buf) leaves_at(static_cast<int>(a[0]), a[1], a[2], out);
+  for (const auto& a : alias_buf) leaves_at(static_cast<int>(a[0]), a[1], a[2], out, below);
 }
 
 std::vector<int> Refiner::leaves() const {

@@ -98,7 +98,7 @@ std::size_t Refiner::balance() {
     for (int k = 0; k < 4; ++k)
       for (bool again = k != at_parent_centre; again;) { // a split leaf's children may still be too coarse here
         again = false;
-        leaves_touching(c.face, U[k], V[k], touching);
+        leaves_touching(c.face, U[k], V[k], touching, c.level); // only the coarser ones matter
         for (int t : touching)
           if (cells[t].level < c.level && cells[t].child < 0) { // split() appends t to the log
             split(t);
