@@ -26,6 +26,7 @@ public:
   static constexpr std::size_t block = std::size_t(1) << 16;
   Appended_array(Sink& s, bool zlib, std::uint64_t nbytes) : s_(s), zlib_(zlib), nbytes_(nbytes) {
     start_ = s.position();
+    stage_.resize(block); // raw too: one Sink::write per block instead of one per number
     if (!zlib_) { put_bin<std::uint64_t>(s, nbytes); return; }
     const std::uint64_t nblocks = (nbytes + block - 1) / block;
     put_bin<std::uint64_t>(s, nblocks);
@@ -33,26 +34,28 @@ public:
     put_bin<std::uint64_t>(s, nbytes % block);
     sizes_pos_ = s.position();
     for (std::uint64_t i = 0; i < nblocks; ++i) put_bin<std::uint64_t>(s, 0);
-    stage_.resize(block);
   }
   template <class T> void put(T v) {
-    if (!zlib_) { s_.write(&v, sizeof v); written_ += sizeof v; return; }
     if (used_ + sizeof v > block) emit_block();
     std::memcpy(stage_.data() + used_, &v, sizeof v);
     used_ += sizeof v;
   }
   /// Offset of this array in the appended data, given where the data started.
   std::uint64_t finish() {
-    if (zlib_) {
-      if (used_) emit_block();
-      if (!sizes_.empty()) s_.patch(sizes_pos_, sizes_.data(), sizes_.size() * sizeof sizes_[0]);
-    }
+    if (used_) emit_block();
+    if (zlib_ && !sizes_.empty()) s_.patch(sizes_pos_, sizes_.data(), sizes_.size() * sizeof sizes_[0]);
     if (written_ != nbytes_) throw Error("internal: .vtu array of " + std::to_string(nbytes_) + " bytes got " + std::to_string(written_));
     return start_;
   }
 
 private:
   void emit_block() {
+    if (!zlib_) {
+      s_.write(stage_.data(), used_);
+      written_ += used_;
+      used_ = 0;
+      return;
+    }
 #ifdef GEARQUAD_HAVE_ZLIB
     uLongf n = compressBound(static_cast<uLong>(block));
     zbuf_.resize(n);
