@@ -18,12 +18,10 @@ namespace {
 // order of first use; border cycles and vertex halfedges as its finish().
 class Halfedge_table {
 public:
-  Halfedge_table(std::size_t vertices, std::size_t halfedges) : out_head_(vertices, -1) {
-    target_.reserve(halfedges);
-    next_.reserve(halfedges);
-    face_.reserve(halfedges);
-    out_next_.reserve(halfedges);
-  }
+  // `halfedges`: about the number there will be (sized ahead, the tail cut at finish()).
+  Halfedge_table(std::size_t vertices, std::size_t halfedges)
+      : target_(halfedges), next_(halfedges, -1), face_(halfedges, -1), out_head_(vertices, -1), out_next_(halfedges) {}
+  std::size_t edges() const { return used_ / 2; }
   /// Adds the quad v0 v1 v2 v3 as face `f` (counter-clockwise); false when an edge already has a
   /// face on this side (the face would overlap another or run clockwise).
   bool add(const std::array<int, 4>& v, int f) {
@@ -39,11 +37,10 @@ public:
     face_halfedge_.push_back(h[3]); // ends at v0, as Euler::add_face leaves it
     return true;
   }
-  std::size_t edges() const { return target_.size() / 2; }
   /// Border cycles and vertex halfedges, then everything into `m` (which already has the
   /// vertices, edges and faces). Throws on a non-manifold vertex.
   void finish(Mesh& m) {
-    const std::size_t nh = target_.size(), nv = m.number_of_vertices();
+    const std::size_t nh = used_, nv = m.number_of_vertices();
     std::vector<int> border_out(nv, -1), vertex_halfedge(nv, -1);
     for (std::size_t i = 0; i < nh; ++i) {
       if (face_[i] >= 0) continue;
@@ -83,6 +80,7 @@ private:
   std::vector<int> out_head_;             // per vertex: first halfedge leaving it, chained by out_next_
   std::vector<int> out_next_;             // per halfedge
   std::vector<int> face_halfedge_;        // per face
+  std::size_t used_ = 0;                  // halfedges made
 
   // The halfedge a -> b, made with its opposite when the edge is new.
   int halfedge(int a, int b) {
@@ -90,16 +88,20 @@ private:
     if (need > out_head_.size()) out_head_.resize(2 * need, -1);
     for (int e = out_head_[a]; e >= 0; e = out_next_[e])
       if (target_[e] == b) return e;
-    const int h = static_cast<int>(target_.size());
-    target_.push_back(b);
-    target_.push_back(a);
-    next_.push_back(-1);
-    next_.push_back(-1);
-    face_.push_back(-1);
-    face_.push_back(-1);
-    out_next_.push_back(out_head_[a]);
+    if (used_ + 2 > target_.size()) {
+      const std::size_t n = 2 * used_ + 16;
+      target_.resize(n);
+      next_.resize(n, -1);
+      face_.resize(n, -1);
+      out_next_.resize(n);
+    }
+    const int h = static_cast<int>(used_);
+    used_ += 2;
+    target_[h] = b;
+    target_[h + 1] = a;
+    out_next_[h] = out_head_[a];
     out_head_[a] = h;
-    out_next_.push_back(out_head_[b]);
+    out_next_[h + 1] = out_head_[b];
     out_head_[b] = h + 1;
     return h;
   }
