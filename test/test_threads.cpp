@@ -7,6 +7,7 @@
 #include "gearquad/mesh_writers.h"
 #include "gearquad/pipeline.h"
 #include "gearquad/quality.h"
+#include "gearquad/refinement.h"
 #include "gearquad/section.h"
 #include "gearquad/geometry.h"
 #include "gearquad/base_mesh.h"
@@ -125,4 +126,33 @@ TEST_CASE("threads: the quality of a large mesh, measured on two threads, is the
     CHECK(q.aspect_ratio_max == from_quads.aspect_ratio_max);
     CHECK(q.oddy_counts == from_quads.oddy_counts);
   }
+}
+
+TEST_CASE("threads: a refinement on two threads gives the one-thread mesh, maps and report", "[threads]") {
+  // 81,192 elements all split once (above the sizes at which the node positions and the face
+  // maps are made on two threads), twice near the pitch radius: templates on the way.
+  Seeding_options so;
+  so.nseg = 32;
+  Base_mesh bm = make_base_mesh(make_section(make_rack_tooth(gq_test::paper_gear()), 3), so);
+  Refinement_options ro;
+  ro.areas = {circle_area(Point_2(0.0, 27.0), 12.0, 1, "all"), circle_area(Point_2(0.0, 30.0), 1.5, 2, "near")};
+  Refined_mesh r[2];
+  for (int one = 0; one < 2; ++one) r[one] = with_threads(one == 1, [&] { return refine_locally(bm, ro); });
+  REQUIRE(r[0].mesh.number_of_faces() > 4 * 81192 / 2);
+  CHECK(r[0].report.template1 + r[0].report.template2 > 0);
+  CHECK(mesh_vtu(r[0].mesh, Vtu_encoding::raw) == mesh_vtu(r[1].mesh, Vtu_encoding::raw));
+  CHECK(mesh_msh(r[0].mesh, true) == mesh_msh(r[1].mesh, true));
+  CHECK(r[0].report.elements_by_level == r[1].report.elements_by_level);
+  CHECK(r[0].report.subdivided_elements == r[1].report.subdivided_elements);
+  CHECK(r[0].report.new_nodes_templates == r[1].report.new_nodes_templates);
+  CHECK(r[0].report.template_centres_moved == r[1].report.template_centres_moved);
+  // The maps themselves, not only what the writers show of them.
+  const Gear_maps a = gear_maps(r[0].mesh, "test"), b = gear_maps(r[1].mesh, "test");
+  std::size_t differ = 0;
+  for (Face_index f : r[0].mesh.faces())
+    differ += a.corners[f].uv != b.corners[f].uv || a.quality[f] != b.quality[f] || a.level[f] != b.level[f];
+  for (Vertex_index v : r[0].mesh.vertices())
+    differ += a.logical[v].xi != b.logical[v].xi || a.logical[v].eta != b.logical[v].eta || a.boundary[v].curve != b.boundary[v].curve ||
+              a.boundary[v].t != b.boundary[v].t;
+  CHECK(differ == 0);
 }
