@@ -11,99 +11,91 @@
 namespace gearquad::detail {
 namespace {
 
-// The halfedge structure of the quads in plain arrays, copied into the Surface_mesh once at the
-// end (Surface_mesh::add_vertex, add_edge and add_face push one element onto every property
-// array each, about half of the assembly's instructions at 10^6 elements). The numbering is
-// detail::Quad_builder's: edge e is halfedges 2e (its first use's direction) and 2e + 1, in the
-// order of first use; border cycles and vertex halfedges as its finish().
+// The halfedge structure of the quads, written into a Surface_mesh whose vertices, edges and
+// faces are made ahead (Surface_mesh::add_vertex, add_edge and add_face push one element onto
+// every property array each: about half of the assembly's instructions at 10^6 elements). The
+// numbering is detail::Quad_builder's: edge e is halfedges 2e (its first use's direction) and
+// 2e + 1, in the order of first use; border cycles and vertex halfedges as its finish().
 class Halfedge_table {
 public:
-  // `halfedges`: about the number there will be (sized ahead, the tail cut at finish()).
-  Halfedge_table(std::size_t vertices, std::size_t halfedges)
-      : target_(halfedges), next_(halfedges, -1), face_(halfedges, -1), out_head_(vertices, -1), out_next_(halfedges) {}
+  using H = Halfedge_index;
+  static Mesh::size_type idx(std::size_t i) { return static_cast<Mesh::size_type>(i); }
+
+  // `m` has room for `halfedges` (more are made if needed; the tail is cut by the caller).
+  Halfedge_table(Mesh& m, std::size_t vertices, std::size_t halfedges) : m_(m), out_head_(vertices, -1), out_next_(halfedges) {}
   std::size_t edges() const { return used_ / 2; }
   /// Adds the quad v0 v1 v2 v3 as face `f` (counter-clockwise); false when an edge already has a
   /// face on this side (the face would overlap another or run clockwise).
-  bool add(const std::array<int, 4>& v, int f) {
-    std::array<int, 4> h;
+  bool add(const std::array<int, 4>& v, Face_index f) {
+    std::array<H, 4> h;
     for (int k = 0; k < 4; ++k) {
       h[k] = halfedge(v[k], v[(k + 1) % 4]);
-      if (face_[h[k]] >= 0) return false;
+      if (m_.face(h[k]) != Mesh::null_face()) return false;
     }
     for (int k = 0; k < 4; ++k) {
-      face_[h[k]] = f;
-      next_[h[k]] = h[(k + 1) % 4];
+      m_.set_face(h[k], f);
+      m_.set_next(h[k], h[(k + 1) % 4]);
     }
-    face_halfedge_.push_back(h[3]); // ends at v0, as Euler::add_face leaves it
+    m_.set_halfedge(f, h[3]); // ends at v0, as Euler::add_face leaves it: face circulators start at v0
     return true;
   }
-  /// Border cycles and vertex halfedges, then everything into `m` (which already has the
-  /// vertices, edges and faces). Throws on a non-manifold vertex.
-  void finish(Mesh& m) {
-    const std::size_t nh = used_, nv = m.number_of_vertices();
-    std::vector<int> border_out(nv, -1), vertex_halfedge(nv, -1);
+  /// The lookup tables are not needed once every face is in.
+  void release_lookup() {
+    std::vector<int>().swap(out_next_);
+    std::vector<int>().swap(out_head_);
+  }
+  /// Border cycles and vertex halfedges (the mesh cut to what was used). Throws on a
+  /// non-manifold vertex.
+  void finish() {
+    const std::size_t nh = m_.number_of_halfedges();
+    std::vector<int> border_out(m_.number_of_vertices(), -1);
     for (std::size_t i = 0; i < nh; ++i) {
-      if (face_[i] >= 0) continue;
-      int& slot = border_out[target_[i ^ 1]];
+      const H h(idx(i));
+      if (!m_.is_border(h)) continue;
+      int& slot = border_out[m_.source(h).idx()];
       if (slot >= 0)
-        throw Error("internal: vertex " + std::to_string(target_[i ^ 1]) +
+        throw Error("internal: vertex " + std::to_string(m_.source(h).idx()) +
                     " joins two separate parts of the boundary (non-manifold mesh)");
       slot = static_cast<int>(i);
     }
     for (std::size_t i = 0; i < nh; ++i) {
-      const int t = target_[i];
-      if (face_[i] < 0) {
-        next_[i] = border_out[t];
-        vertex_halfedge[t] = static_cast<int>(i);
-      } else if (vertex_halfedge[t] < 0) {
-        vertex_halfedge[t] = static_cast<int>(i);
+      const H h(idx(i));
+      const Vertex_index t = m_.target(h);
+      if (m_.is_border(h)) {
+        m_.set_next(h, H(idx(border_out[t.idx()])));
+        m_.set_halfedge(t, h);
+      } else if (m_.halfedge(t) == Mesh::null_halfedge()) {
+        m_.set_halfedge(t, h);
       }
     }
-    std::vector<int>().swap(out_next_);
-    std::vector<int>().swap(out_head_);
-    using H = Halfedge_index;
-    auto idx = [](int i) { return static_cast<Mesh::size_type>(i); };
-    for (std::size_t i = 0; i < nh; ++i) {
-      const H h(idx(static_cast<int>(i)));
-      m.set_target(h, Vertex_index(idx(target_[i])));
-      m.set_next(h, H(idx(next_[i])));
-      if (face_[i] >= 0) m.set_face(h, Face_index(idx(face_[i])));
-    }
-    for (std::size_t v = 0; v < nv; ++v)
-      if (vertex_halfedge[v] >= 0) m.set_halfedge(Vertex_index(idx(static_cast<int>(v))), H(idx(vertex_halfedge[v])));
-    for (std::size_t f = 0; f < face_halfedge_.size(); ++f)
-      m.set_halfedge(Face_index(idx(static_cast<int>(f))), H(idx(face_halfedge_[f])));
   }
 
 private:
-  std::vector<int> target_, next_, face_; // per halfedge; face -1 on the border
-  std::vector<int> out_head_;             // per vertex: first halfedge leaving it, chained by out_next_
-  std::vector<int> out_next_;             // per halfedge
-  std::vector<int> face_halfedge_;        // per face
-  std::size_t used_ = 0;                  // halfedges made
+  Mesh& m_;
+  std::vector<int> out_head_; // per vertex: first halfedge leaving it, chained by out_next_
+  std::vector<int> out_next_; // per halfedge
+  std::size_t used_ = 0;      // halfedges made
 
   // The halfedge a -> b, made with its opposite when the edge is new.
-  int halfedge(int a, int b) {
+  H halfedge(int a, int b) {
     const std::size_t need = static_cast<std::size_t>(std::max(a, b)) + 1;
     if (need > out_head_.size()) out_head_.resize(2 * need, -1);
+    const Vertex_index vb(idx(b));
     for (int e = out_head_[a]; e >= 0; e = out_next_[e])
-      if (target_[e] == b) return e;
-    if (used_ + 2 > target_.size()) {
-      const std::size_t n = 2 * used_ + 16;
-      target_.resize(n);
-      next_.resize(n, -1);
-      face_.resize(n, -1);
-      out_next_.resize(n);
+      if (m_.target(H(idx(e))) == vb) return H(idx(e));
+    if (used_ + 2 > m_.number_of_halfedges()) {
+      m_.resize(m_.number_of_vertices(), idx(used_ + 16), m_.number_of_faces()); // twice the edges made
+      out_next_.resize(m_.number_of_halfedges());
     }
-    const int h = static_cast<int>(used_);
+    const std::size_t h = used_;
     used_ += 2;
-    target_[h] = b;
-    target_[h + 1] = a;
+    m_.set_target(H(idx(h)), vb);
+    m_.set_target(H(idx(h + 1)), Vertex_index(idx(a)));
     out_next_[h] = out_head_[a];
-    out_head_[a] = h;
+    out_head_[a] = static_cast<int>(h);
     out_next_[h + 1] = out_head_[b];
-    out_head_[b] = h + 1;
-    return h;
+    out_head_[b] = static_cast<int>(h + 1);
+    return H(idx(h));
   }
 };
 
@@ -123,13 +115,13 @@ void count_subdivided(Refiner& r, const std::vector<int>& leaves, Refinement_rep
 // Two passes over the leaves. The first, in order, makes the vertices (first use), the
 // template centres and the halfedge table; the second writes each face's maps, which depend
 // only on its leaf, its nodes and the positions the first pass left, so its two halves run on
-// two threads (detail::Side_work), beside the copy of the table into the mesh.
+// two threads (detail::Side_work), beside the border cycles and boundary tags.
 class Assembler {
 public:
-  // `m` has nv_max vertices and nfaces faces (upper bounds, cut to the used ones at finish()),
-  // so that the maps are written in place.
-  Assembler(Refiner& r, Mesh& m, const Gear_maps& maps, std::size_t nv_max, std::size_t nfaces, Refinement_report& rep)
-      : r_(r), m_(m), M_(maps), table_(nv_max, 2 * (nv_max + nfaces + 1)), vid_(nv_max, -1), report_(rep) {
+  // `m` has nv_max vertices, room for the edges and the faces to come (upper bounds, cut to the
+  // used ones at finish()), so that the maps and the connectivity are written in place.
+  Assembler(Refiner& r, Mesh& m, const Gear_maps& maps, std::size_t nv_max, Refinement_report& rep)
+      : r_(r), m_(m), M_(maps), table_(m, nv_max, m.number_of_halfedges()), vid_(nv_max, -1), report_(rep) {
     order_.reserve(nv_max);
   }
 
@@ -184,6 +176,7 @@ public:
       face_at_half += kind == 0 ? 1 : template_layout_count(r_.cells[leaves[i]], choice[leaves[i]]);
       template_at_half += kind != 0;
     }
+    table_.release_lookup();
     m_.resize(static_cast<Mesh::size_type>(order_.size()), static_cast<Mesh::size_type>(table_.edges()),
               static_cast<Mesh::size_type>(faces_)); // down to what was used; nothing resizes after this
     std::vector<std::size_t> by_level_2;
@@ -193,7 +186,7 @@ public:
       second.emplace(Stage_progress{}, [&](const Stage_progress&) {
         face_maps(leaves, choice, half, nl, face_at_half, template_at_half, by_level_2);
       });
-    table_.finish(m_);
+    table_.finish();
     tag_boundary();
     face_maps(leaves, choice, 0, half, 0, 0, report_.elements_by_level);
     if (two) second->join();
@@ -225,7 +218,7 @@ private:
   }
   // Vertices and faces are made ahead (the counts are upper bounds) and cut at the end.
   void grow(std::size_t vertices, std::size_t faces) {
-    m_.resize(static_cast<Mesh::size_type>(vertices), 0, static_cast<Mesh::size_type>(faces));
+    m_.resize(static_cast<Mesh::size_type>(vertices), m_.number_of_edges(), static_cast<Mesh::size_type>(faces));
   }
 
   int vertex(int n, int face, const Dyadic& d) {
@@ -245,7 +238,8 @@ private:
     const std::array<int, 4> vs{vertex(n[0], c.face, d[0]), vertex(n[1], c.face, d[1]), vertex(n[2], c.face, d[2]),
                                 vertex(n[3], c.face, d[3])};
     if (faces_ >= m_.number_of_faces()) grow(m_.number_of_vertices(), 2 * faces_ + 16);
-    if (!table_.add(vs, static_cast<int>(faces_))) throw Error("internal: refined element could not be added conformally");
+    if (!table_.add(vs, Face_index(static_cast<Mesh::size_type>(faces_))))
+      throw Error("internal: refined element could not be added conformally");
     ++faces_;
   }
 
@@ -320,8 +314,9 @@ Mesh assemble_refined_mesh(Refiner& r, const std::vector<int>& leaves, const std
     ntemplates += kind != 0;
   }
   const std::size_t nv_max = r.pos.size() + 2 * ntemplates;
-  m.resize(static_cast<Mesh::size_type>(nv_max), 0, static_cast<Mesh::size_type>(nfaces));
-  Assembler a(r, m, M, nv_max, nfaces, report);
+  m.resize(static_cast<Mesh::size_type>(nv_max), static_cast<Mesh::size_type>(nv_max + nfaces + 1),
+           static_cast<Mesh::size_type>(nfaces)); // E = V + F - 1 on a disk: room for the section's edges
+  Assembler a(r, m, M, nv_max, report);
   for (int ci : leaves) a.leaf(ci, choice[ci]);
   a.finish(leaves, choice);
   report.new_elements_templates = m.number_of_faces() - report.subdivided_elements;
