@@ -159,7 +159,7 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   const Quality_summary& quality = use_argyris ? *argyris_quality : run.quality;
   t = P.begin("checking the mesh");
   // The shape floor only reads the mesh: measured on a second thread beside the validity check
-  // (its result is used only once the mesh is valid).
+  // (its result is used only once the mesh is valid), for meshes large enough to pay the thread.
   Shape_floor shape;
   std::exception_ptr shape_error;
   std::thread shape_thread;
@@ -170,7 +170,7 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
       shape_error = std::current_exception();
     }
   };
-  if (std::thread::hardware_concurrency() > 1 && !one_thread()) {
+  if (mesh.number_of_faces() >= 50000 && std::thread::hardware_concurrency() > 1 && !one_thread()) {
     try {
       shape_thread = std::thread(measure_shape);
     } catch (const std::system_error&) {
