@@ -158,7 +158,8 @@ Quality_summary compute_quality(Mesh& m) {
       positive[i] = quad_is_positive(q);
     }
   };
-  const std::size_t n = faces.size(), half = n / 2;
+  // The calling thread also sums up afterwards: it measures a little less than half.
+  const std::size_t n = faces.size(), half = n / 100 * 45;
   if (n >= 50000 && detail::Side_work::parallel()) {
     detail::Side_work second({}, [&](const Stage_progress&) { measure(half, n); });
     measure(0, half);
