@@ -48,6 +48,13 @@ double flank_spacing(const Mesh& mesh, int tooth, double t) {
   return 0.0;
 }
 
+// Whether gear 2's flank spacing at `level` is more than sqrt(2) times gear 1's, i.e. a finer
+// gear 2 level is nearer gear 1's spacing (compared squared: exact for the power-of-two ratios).
+bool master_too_coarse(const std::array<double, 2>& base_size, const std::array<int, 2>& level) {
+  const double h1 = base_size[0] / std::ldexp(1.0, level[0]), h2 = base_size[1] / std::ldexp(1.0, level[1]);
+  return h2 * h2 > 2 * h1 * h1;
+}
+
 // The automatic contact refinement at one contact (Model_options::contact_elements): Hertz's
 // half-width from the torque's normal load T / lever1 shared equally by the pairs in contact
 // (for the element size) and from the whole load (for the radius, 3 b), target flank element
@@ -100,13 +107,15 @@ std::vector<Contact_refinement> contact_refinement(const Job& job, const std::ar
       }
       cr.level[g] = level;
     }
-    // Gear 2 carries the master surface, whose straight faces set the pressure error (the slave's
-    // size barely matters, issue 10's measurements): it is made no coarser than gear 1 there.
+    // Gear 2 carries the master surface, whose straight faces set the pressure error (issue 10's
+    // measurements): its level is raised to the one whose spacing is nearest gear 1's (in ratio,
+    // i.e. no coarser than sqrt(2) times it) when its own is coarser. Not beyond: a master just
+    // under half the slave's spacing (large_module, undercut_pinion: ratios 1.93 / 1.96) measured
+    // +1.65 % / +0.80 % against Hertz where the nearest level gives +0.77 % / +0.28 %.
+    auto coarser = [&] { return master_too_coarse(cr.base_size, cr.level); };
     if (job.model.contact_level <= 0)
-      while (cr.level[1] < max_level && cr.base_size[1] / std::ldexp(1.0, cr.level[1]) > cr.base_size[0] / std::ldexp(1.0, cr.level[0]))
-        ++cr.level[1];
-    if (cr.level[1] == max_level && cr.base_size[1] / std::ldexp(1.0, cr.level[1]) > cr.base_size[0] / std::ldexp(1.0, cr.level[0]))
-      cr.capped = true;
+      while (cr.level[1] < max_level && coarser()) ++cr.level[1];
+    if (cr.level[1] == max_level && coarser()) cr.capped = true;
     out.push_back(cr);
   }
   return out;

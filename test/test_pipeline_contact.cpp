@@ -4,6 +4,8 @@
 
 #include "gearquad/error.h"
 #include "gearquad/fe_model.h"
+#include "gearquad/hertz.h"
+#include "gearquad/pair_analysis.h"
 #include "gearquad/job.h"
 #include "gearquad/mesh.h"
 #include "gearquad/pipeline.h"
@@ -70,23 +72,39 @@ double refined_flank_spacing(const Mesh& mesh, int tooth, double t) {
 }
 } // namespace
 
-TEST_CASE("contact rule: gear 2's flank (the master surface) is no coarser than gear 1's at every contact", "[contact_rule]") {
-  // Pairs whose base meshes have different flank spacings at the contact; before the rule
-  // testrig_shifted's gear 2 was a level coarser than gear 1 there (+2.4 % against Hertz).
+TEST_CASE("contact rule: at every contact both flanks hold n elements across the width and gear 2 (the master) is at the level nearest gear 1's spacing", "[contact_rule]") {
+  // Pairs whose base meshes have different flank spacings at the contact. Before the master rule
+  // testrig_shifted's gear 2 was a level coarser than gear 1 there (+2.4 % against Hertz); with
+  // gear 2 raised until no coarser at all, large_module's and undercut_pinion's gear 2 (base
+  // spacing 1.04 / 1.02 times gear 1's at the same level) went to half gear 1's spacing and
+  // measured +1.65 % / +0.80 % against Hertz, +0.77 % / +0.28 % at the nearest level.
+  const Elastic_material mat{210000.0, 0.3};
   for (const char* name : {"/pairs/testrig_shifted.toml", "/pairs/undercut_pinion.toml", "/pairs/small_pinion_z8.toml",
-                           "/pairs/asymmetric_35_20.toml"}) {
+                           "/pairs/asymmetric_35_20.toml", "/pairs/large_module.toml", "/pairs/undercut_pinion_shifted.toml"}) {
     INFO(name);
     const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + name);
+    REQUIRE(job.youngs_modulus == mat.youngs_modulus);
     Model_options o;
     o.contact_elements = 12;
     const Fe_model m = make_pair_model(job, o);
-    REQUIRE(!m.contact.contacts.empty());
-    for (const Contact_point& c : m.contact.contacts) {
+    REQUIRE(m.pair);
+    REQUIRE(!m.pair->contacts.empty());
+    for (const Pair_contact& pc : m.pair->contacts) {
+      const Contact_point& c = pc.point;
       const double h1 = refined_flank_spacing(m.body[0].mesh, c.tooth1, c.t1);
       const double h2 = refined_flank_spacing(m.body[1].mesh, c.tooth2, c.t2);
       REQUIRE(h1 > 0);
       REQUIRE(h2 > 0);
-      CHECK(h2 <= h1 * 1.05); // same level spacing up to the flank's own grading
+      // The rule's own target from the torque's normal load on this pair.
+      const double w = job.torque * 1000.0 / pc.lever1 / m.pair->contacts.size() / job.gears[0].facewidth;
+      const double b = hertz_line_contact(w, pc.curvature1, pc.curvature2, contact_modulus(mat, mat)).half_width;
+      const double target = contact_element_size(b, pc.curvature1, pc.curvature2, o.contact_elements);
+      // Spacings up to the flank's own grading within a refined circle (5 %).
+      CHECK(h1 <= target * 1.05);
+      CHECK(h2 <= target * 1.05);
+      CHECK(h2 <= std::sqrt(2.0) * h1 * 1.05); // master no coarser than the nearest level
+      // Not finer than the nearest level either, unless gear 2's own target needs it.
+      CHECK((h2 * std::sqrt(2.0) * 1.05 >= h1 || 2 * h2 > target * 1.05));
     }
   }
 }
