@@ -49,7 +49,7 @@ double flank_spacing(const Mesh& mesh, int tooth, double t) {
 }
 
 // Whether gear 2's flank spacing at `level` is more than sqrt(2) times gear 1's, i.e. a finer
-// gear 2 level is nearer gear 1's spacing (compared squared: exact for the power-of-two ratios).
+// gear 2 level is nearer gear 1's spacing in ratio (compared squared).
 bool master_too_coarse(const std::array<double, 2>& base_size, const std::array<int, 2>& level) {
   const double h1 = base_size[0] / std::ldexp(1.0, level[0]), h2 = base_size[1] / std::ldexp(1.0, level[1]);
   return h2 * h2 > 2 * h1 * h1;
