@@ -33,7 +33,9 @@ double contact_element_size(double half_width, double curvature1, double curvatu
 namespace {
 
 // Flank spacing of a mesh (gear frame) at parameter t of tooth k's right profile: the distance
-// between the two right-profile nodes of that tooth around t (0 when the flank has no nodes there).
+// between the two right-profile nodes of that tooth around t; beyond the flank's first or last
+// node (a tip corner touching, whose corner node belongs to the top land) the end edge's length;
+// 0 when the tooth has fewer than two right-profile nodes.
 double flank_spacing(const Mesh& mesh, int tooth, double t) {
   const Gear_maps M = gear_maps(mesh, "the contact refinement");
   std::vector<std::pair<double, Vec2>> nodes;
@@ -43,14 +45,16 @@ double flank_spacing(const Mesh& mesh, int tooth, double t) {
       nodes.push_back({b.t, {mesh.point(v).x(), mesh.point(v).y()}});
   }
   std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (nodes.size() < 2) return 0.0;
   for (std::size_t i = 1; i < nodes.size(); ++i)
-    if (nodes[i - 1].first <= t && t <= nodes[i].first) return norm(nodes[i].second - nodes[i - 1].second);
-  return 0.0;
+    if (t <= nodes[i].first) return norm(nodes[i].second - nodes[i - 1].second);
+  return norm(nodes.back().second - nodes[nodes.size() - 2].second);
 }
 
 // Whether gear 2's flank spacing at `level` is more than sqrt(2) times gear 1's, i.e. a finer
 // gear 2 level is nearer gear 1's spacing in ratio (compared squared).
 bool master_too_coarse(const std::array<double, 2>& base_size, const std::array<int, 2>& level) {
+  if (!(base_size[0] > 0.0 && base_size[1] > 0.0)) return false; // a flank without nodes there: nothing to match
   const double h1 = base_size[0] / std::ldexp(1.0, level[0]), h2 = base_size[1] / std::ldexp(1.0, level[1]);
   return h2 * h2 > 2 * h1 * h1;
 }

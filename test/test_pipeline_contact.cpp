@@ -108,3 +108,28 @@ TEST_CASE("contact rule: at every contact both flanks hold n elements across the
     }
   }
 }
+
+TEST_CASE("contact rule: an open pair touching at a tip corner is refined like the others, gear 2 not to the level limit", "[contact_rule]") {
+  // Position 5 of the 14-position cycle of asymmetric_35_20_cycle.toml (gear 1 at 6.2194 deg): the
+  // flank pair 1/-1 is open by 8 um, gear 1's tip corner on gear 2's flank (t1 = 0). Gear 1's
+  // corner node belongs to the top land, so no right-profile nodes bracketed t1 = 0: its spacing
+  // read 0 and the master rule raised gear 2 to level 10 there (1.63 million elements, a 150 MB
+  // deck CalculiX could not allocate). The end edge's spacing puts both gears at their own levels.
+  Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/pairs/asymmetric_35_20_cycle.toml");
+  job.refinement.at_pitch_point = false;
+  job.refinement.rotation_deg = 6.219350884;
+  Model_options o;
+  o.contact_elements = job.model.contact_elements;
+  o.open_contact_gap = 0.03;
+  const Fe_model m = make_pair_model(job, o);
+  bool open_corner = false;
+  for (std::size_t i = 0; i < m.contact.contacts.size(); ++i)
+    open_corner = open_corner || (m.contact_gap[i] > 1e-3 && m.contact.contacts[i].t1 < 1e-6);
+  REQUIRE(open_corner); // the case this test is about is still there
+  for (int b = 0; b < 2; ++b) {
+    INFO("gear " << b + 1);
+    REQUIRE(m.contact_areas[b].size() == m.contact.contacts.size()); // every pair refined, on both gears
+    for (const Refinement_area& a : m.contact_areas[b]) CHECK(a.level <= 6);
+  }
+  CHECK(m.body[1].mesh.number_of_faces() < 3 * m.body[0].mesh.number_of_faces());
+}
