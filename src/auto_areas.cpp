@@ -50,12 +50,16 @@ std::vector<Refinement_area> resolve_areas(const std::vector<Area_spec>& specs, 
           circle_at(a, k, f == right_flank ? Boundary_curve::right_fillet : Boundary_curve::left_fillet, t, "@" + std::to_string(k));
       break;
     }
-    case Area_spec::Base::curve_point:
-      if (!in_section(a.tooth))
+    case Area_spec::Base::curve_point: {
+      // On a whole gear tooth k and k + z are one tooth (a mirrored job's tooth -k included).
+      const int z = s.tooth.teeth;
+      const int k = s.full_gear ? ((a.tooth % z) + z) % z : a.tooth;
+      if (!in_section(k))
         throw Error("refinement area " + a.name + ": tooth " + std::to_string(a.tooth) + " is not in the section");
       if (!(a.t >= 0.0 && a.t <= 1.0)) throw Error("refinement area " + a.name + ": t must be within [0, 1]");
-      circle_at(a, a.tooth, boundary_curve_from_string(a.curve), a.t, "");
+      circle_at(a, k, boundary_curve_from_string(a.curve), a.t, "");
       break;
+    }
     case Area_spec::Base::point: {
       Refinement_area r;
       r.centre = a.centre;

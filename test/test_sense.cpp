@@ -317,3 +317,35 @@ TEST_CASE("sense: a reversed position solved, forces and torque balanced", "[sen
   CHECK(json.find("\"driving_flanks\": \"left\"") != std::string::npos);
   CHECK(json.find("\"frame\": \"mirrored\"") != std::string::npos);
 }
+
+TEST_CASE("sense: make_pair_model and run_mesh take a left-driving job's mirror image themselves, IIa and IIIa swapped", "[sense]") {
+  Job reversed = asym();
+  reversed.driving_flanks = left_flank;
+  const Job hand = read_job(data + "/pairs/asymmetric_20_35.toml");
+  const Model_options mo;
+  // The library's entry points, not driving_frame_job by the caller.
+  const std::string deck = write_inp(make_pair_model(reversed, mo), Dialect::calculix);
+  CHECK(deck == write_inp(make_pair_model(hand, mo), Dialect::calculix));
+  // Side-specific counts (one tooth: several teeth share their rim sides and need II = III).
+  Job r1 = reversed, h1 = hand, u1 = hand;
+  r1.section_teeth = h1.section_teeth = u1.section_teeth = 1;
+  r1.seeding.counts_per_nseg = {2, 3, 6, 1}; // IIa (c18, left side) != IIIa (c19, right side)
+  h1.seeding.counts_per_nseg = {3, 2, 6, 1}; // the mirror's sides
+  u1.seeding.counts_per_nseg = {2, 3, 6, 1};
+  Run_options ro;
+  ro.gear = 2;
+  auto same_mesh = [](const Mesh_run& a, const Mesh_run& b) {
+    if (a.mesh().number_of_vertices() != b.mesh().number_of_vertices() || a.mesh().number_of_faces() != b.mesh().number_of_faces())
+      return false;
+    for (Vertex_index v : a.mesh().vertices())
+      if (a.mesh().point(v) != b.mesh().point(v)) return false;
+    return true;
+  };
+  const Mesh_run m = run_mesh(r1, ro);
+  CHECK(same_mesh(m, run_mesh(h1, ro)));
+  CHECK(!same_mesh(m, run_mesh(u1, ro)));
+  // Explicit divisions are per side of the decomposition: refused, not silently left unmirrored.
+  Job explicit_div = reversed;
+  explicit_div.seeding.explicit_divisions = true;
+  CHECK_THROWS_WITH(driving_frame_job(explicit_div), Catch::Matchers::Contains("mesh.divisions"));
+}

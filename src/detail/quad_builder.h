@@ -11,6 +11,33 @@
 
 namespace gearquad::detail {
 
+/// The last step of building a Surface_mesh's halfedges by hand (Quad_builder, the refinement's
+/// assembly): links the border halfedges into cycles and points every vertex at an incoming
+/// halfedge (a border one on the border, as CGAL expects). Throws on a non-manifold vertex.
+inline void link_border_cycles(Mesh& m) {
+  const std::size_t nh = m.number_of_halfedges();
+  std::vector<int> border_out(m.number_of_vertices(), -1);
+  for (std::size_t i = 0; i < nh; ++i) {
+    const Mesh::Halfedge_index h(static_cast<Mesh::size_type>(i));
+    if (!m.is_border(h)) continue;
+    int& slot = border_out[m.source(h).idx()];
+    if (slot >= 0)
+      throw Error("internal: vertex " + std::to_string(m.source(h).idx()) +
+                  " joins two separate parts of the boundary (non-manifold mesh)");
+    slot = static_cast<int>(i);
+  }
+  for (std::size_t i = 0; i < nh; ++i) {
+    const Mesh::Halfedge_index h(static_cast<Mesh::size_type>(i));
+    const Vertex_index t = m.target(h);
+    if (m.is_border(h)) {
+      m.set_next(h, Mesh::Halfedge_index(static_cast<Mesh::size_type>(border_out[t.idx()])));
+      m.set_halfedge(t, h);
+    } else if (m.halfedge(t) == Mesh::null_halfedge()) {
+      m.set_halfedge(t, h);
+    }
+  }
+}
+
 class Quad_builder {
 public:
   using Halfedge_index = Mesh::Halfedge_index;
@@ -40,29 +67,7 @@ public:
 
   /// Links the border halfedges into cycles and points every vertex at an incoming halfedge
   /// (a border one on the border, as CGAL expects). Throws on a non-manifold vertex.
-  void finish() {
-    const std::size_t nh = m_.number_of_halfedges();
-    std::vector<int> border_out(m_.number_of_vertices(), -1);
-    for (std::size_t i = 0; i < nh; ++i) {
-      const Halfedge_index h(static_cast<Mesh::size_type>(i));
-      if (!m_.is_border(h)) continue;
-      int& slot = border_out[m_.source(h).idx()];
-      if (slot >= 0)
-        throw Error("internal: vertex " + std::to_string(m_.source(h).idx()) +
-                    " joins two separate parts of the boundary (non-manifold mesh)");
-      slot = static_cast<int>(i);
-    }
-    for (std::size_t i = 0; i < nh; ++i) {
-      const Halfedge_index h(static_cast<Mesh::size_type>(i));
-      const Vertex_index t = m_.target(h);
-      if (m_.is_border(h)) {
-        m_.set_next(h, Halfedge_index(static_cast<Mesh::size_type>(border_out[t.idx()])));
-        m_.set_halfedge(t, h);
-      } else if (m_.halfedge(t) == Mesh::null_halfedge()) {
-        m_.set_halfedge(t, h);
-      }
-    }
-  }
+  void finish() { link_border_cycles(m_); }
 
 private:
   Mesh& m_;

@@ -73,6 +73,12 @@ Job mirror_job(const Job& job) {
     if (g.from_points) g.mirror_points = !g.mirror_points;
     else std::swap(g.rack.flank[left_flank], g.rack.flank[right_flank]);
   }
+  // The side-specific counts: IIa (c18) is the left side's, IIIa (c19) the right side's.
+  std::swap(m.seeding.counts_per_nseg.II, m.seeding.counts_per_nseg.III);
+  if (job.seeding.explicit_divisions)
+    throw Error("[pair] driving_flanks = \"left\" with explicit mesh.divisions: the divisions are given per side of the "
+                "decomposition (Fig. 3) and are not mirrored here; give the job of the mirrored pair with its divisions "
+                "mirrored by hand, or use mesh.counts_per_nseg / the automatic counts");
   m.refinement.rotation_deg = -job.refinement.rotation_deg;
   for (Area_spec& a : m.refinement.areas) a = mirrored_area(a);
   m.driving_flanks = job.driving_flanks == left_flank ? right_flank : left_flank;

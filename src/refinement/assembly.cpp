@@ -1,6 +1,7 @@
 // Phase 3 of the local refinement: the final elements (leaves and template pieces) written
 // straight into a Surface_mesh with the gq_ maps. Vertices are added when an element first
 // uses them, so only nodes of final elements become vertices.
+#include "detail/quad_builder.h"
 #include "detail/refiner.h"
 #include "detail/side_work.h"
 #include "gearquad/error.h"
@@ -46,29 +47,7 @@ public:
   }
   /// Border cycles and vertex halfedges (the mesh cut to what was used). Throws on a
   /// non-manifold vertex.
-  void finish() {
-    const std::size_t nh = m_.number_of_halfedges();
-    std::vector<int> border_out(m_.number_of_vertices(), -1);
-    for (std::size_t i = 0; i < nh; ++i) {
-      const H h(idx(i));
-      if (!m_.is_border(h)) continue;
-      int& slot = border_out[m_.source(h).idx()];
-      if (slot >= 0)
-        throw Error("internal: vertex " + std::to_string(m_.source(h).idx()) +
-                    " joins two separate parts of the boundary (non-manifold mesh)");
-      slot = static_cast<int>(i);
-    }
-    for (std::size_t i = 0; i < nh; ++i) {
-      const H h(idx(i));
-      const Vertex_index t = m_.target(h);
-      if (m_.is_border(h)) {
-        m_.set_next(h, H(idx(border_out[t.idx()])));
-        m_.set_halfedge(t, h);
-      } else if (m_.halfedge(t) == Mesh::null_halfedge()) {
-        m_.set_halfedge(t, h);
-      }
-    }
-  }
+  void finish() { link_border_cycles(m_); }
 
 private:
   Mesh& m_;
