@@ -30,14 +30,8 @@ double contact_element_size(double half_width, double curvature1, double curvatu
   return 2 * half_width / contact_elements / factor;
 }
 
-namespace {
-
-// Flank spacing of a mesh (gear frame) at parameter t of tooth k's right profile: the distance
-// between the two right-profile nodes of that tooth around t; beyond the flank's first or last
-// node (a tip corner touching, whose corner node belongs to the top land) the end edge's length;
-// 0 when the tooth has fewer than two right-profile nodes.
-double flank_spacing(const Mesh& mesh, int tooth, double t) {
-  const Gear_maps M = gear_maps(mesh, "the contact refinement");
+double flank_node_spacing(const Mesh& mesh, int tooth, double t) {
+  const Gear_maps M = gear_maps(mesh, "flank_node_spacing");
   std::vector<std::pair<double, Vec2>> nodes;
   for (Vertex_index v : mesh.vertices()) {
     const Boundary_param b = M.boundary[v];
@@ -50,6 +44,9 @@ double flank_spacing(const Mesh& mesh, int tooth, double t) {
     if (t <= nodes[i].first) return norm(nodes[i].second - nodes[i - 1].second);
   return norm(nodes.back().second - nodes[nodes.size() - 2].second);
 }
+
+namespace {
+
 
 // Whether gear 2's flank spacing at `level` is more than sqrt(2) times gear 1's, i.e. a finer
 // gear 2 level is nearer gear 1's spacing in ratio (compared squared).
@@ -101,7 +98,7 @@ std::vector<Contact_refinement> contact_refinement(const Job& job, const std::ar
                                               : std::max(3.0 * cr.half_width_whole, 4.0 * cr.target_size);
     for (int g = 0; g < 2; ++g) {
       const int tooth = g == 0 ? cr.tooth1 : cr.tooth2;
-      cr.base_size[g] = flank_spacing(base[g].mesh, tooth, g == 0 ? pc.point.t1 : pc.point.t2);
+      cr.base_size[g] = flank_node_spacing(base[g].mesh, tooth, g == 0 ? pc.point.t1 : pc.point.t2);
       int level = job.model.contact_level;
       if (level <= 0)
         level = cr.base_size[g] > cr.target_size ? static_cast<int>(std::ceil(std::log2(cr.base_size[g] / cr.target_size))) : 0;

@@ -54,24 +54,6 @@ TEST_CASE("contact rule: conforming flanks, no width and no elements are errors 
   CHECK_THROWS_WITH(contact_element_size(0.1, 1 / 10.0, 1 / 10.0, 0), Catch::Contains("contact_elements"));
 }
 
-namespace {
-// The refined mesh's flank spacing at parameter t of tooth k's right profile (as the contact
-// refinement measures the base mesh).
-double refined_flank_spacing(const Mesh& mesh, int tooth, double t) {
-  const Gear_maps M = *find_gear_maps(mesh);
-  std::vector<std::pair<double, Vec2>> nodes;
-  for (Vertex_index v : mesh.vertices()) {
-    const Boundary_param b = M.boundary[v];
-    if (b.curve == static_cast<int>(Boundary_curve::right_profile) && b.tooth == tooth)
-      nodes.push_back({b.t, {mesh.point(v).x(), mesh.point(v).y()}});
-  }
-  std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (std::size_t i = 1; i < nodes.size(); ++i)
-    if (nodes[i - 1].first <= t && t <= nodes[i].first) return norm(nodes[i].second - nodes[i - 1].second);
-  return 0.0;
-}
-} // namespace
-
 TEST_CASE("contact rule: at every contact both flanks hold n elements across the width and gear 2 (the master) is at the level nearest gear 1's spacing", "[contact_rule]") {
   // Pairs whose base meshes have different flank spacings at the contact. Before the master rule
   // testrig_shifted's gear 2 was a level coarser than gear 1 there (+2.4 % against Hertz); with
@@ -91,8 +73,8 @@ TEST_CASE("contact rule: at every contact both flanks hold n elements across the
     REQUIRE(!m.pair->contacts.empty());
     for (const Pair_contact& pc : m.pair->contacts) {
       const Contact_point& c = pc.point;
-      const double h1 = refined_flank_spacing(m.body[0].mesh, c.tooth1, c.t1);
-      const double h2 = refined_flank_spacing(m.body[1].mesh, c.tooth2, c.t2);
+      const double h1 = flank_node_spacing(m.body[0].mesh, c.tooth1, c.t1);
+      const double h2 = flank_node_spacing(m.body[1].mesh, c.tooth2, c.t2);
       REQUIRE(h1 > 0);
       REQUIRE(h2 > 0);
       // The rule's own target from the torque's normal load on this pair.

@@ -72,6 +72,13 @@ Mesh_run run_mesh(const Job& job, const Tooth& tooth, Base_mesh base, const std:
 /// b <= 0, n <= 0 or conforming flanks.
 double contact_element_size(double half_width, double curvature1, double curvature2, int contact_elements);
 
+/// Flank node spacing of a mesh (gear frame, the gq_ maps) at parameter t of tooth k's right
+/// profile: the distance between the two right-profile nodes of that tooth around t; beyond the
+/// flank's first or last node (a tip corner touching: its node belongs to the top land) the end
+/// edge's length; 0 when the tooth has fewer than two right-profile nodes. The automatic contact
+/// refinement measures the base meshes with it.
+double flank_node_spacing(const Mesh& mesh, int tooth, double t);
+
 /// The job's pair as a finite element model: the contact analysis once, both gears meshed by
 /// run_mesh (with the [model] contact refinement on top of the job's areas, or as Argyris
 /// meshes of about as many elements with options.method = "argyris"), then make_pair_model of
