@@ -110,6 +110,7 @@ if(GEARQUAD_BUILD_TOOLS)
   set_target_properties(gearquad_cli PROPERTIES OUTPUT_NAME gearquad)
   target_link_libraries(gearquad_cli PRIVATE gearquad CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(gearquad_cli PRIVATE -Wall -Wextra)
+  target_include_directories(gearquad_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src) # detail/side_work.h
   find_package(Threads REQUIRED)
   target_link_libraries(gearquad_cli PRIVATE Threads::Threads)
   add_executable(gearquad_example examples/mesh_and_use_cgal.cpp)

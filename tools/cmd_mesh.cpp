@@ -2,6 +2,7 @@
 // The gearquad command-line program.
 #include "cli_common.h"
 #include "report_json.h"
+#include "detail/side_work.h"
 #include "huge_pages.h"
 #include "progress.h"
 
@@ -23,23 +24,13 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
-#include <system_error>
-#include <thread>
 
 namespace gearquad::cli {
-namespace {
-// GEARQUAD_THREADS=1: everything on one thread (as the library, detail/side_work.h).
-bool one_thread() {
-  const char* e = std::getenv("GEARQUAD_THREADS");
-  return e && std::string(e) == "1";
-}
-} // namespace
 
 std::string out_path(const std::string& dir, const char* name) { return (std::filesystem::path(dir) / name).string(); }
 
@@ -163,32 +154,22 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   const Quality_summary& quality = use_argyris ? *argyris_quality : run.quality;
   t = P.begin("checking the mesh");
   // The shape floor only reads the mesh: measured on a second thread beside the validity check
-  // (its result is used only once the mesh is valid), for meshes large enough to pay the thread.
+  // (detail::Side_work) for meshes large enough to pay the thread. Its error is kept and thrown
+  // only once the mesh is known valid, so an invalid mesh is reported as such first.
   Shape_floor shape;
   std::exception_ptr shape_error;
-  std::thread shape_thread;
-  auto measure_shape = [&] {
+  auto measure_shape = [&](const Stage_progress&) {
     try {
       shape = check_shape_floor(mesh);
     } catch (...) {
       shape_error = std::current_exception();
     }
   };
-  if (mesh.number_of_faces() >= 50000 && std::thread::hardware_concurrency() > 1 && !one_thread()) {
-    try {
-      shape_thread = std::thread(measure_shape);
-    } catch (const std::system_error&) {
-    }
-  }
-  Validity v;
-  try {
-    v = check_mesh(mesh, quality); // its inverted quads counted by compute_quality
-  } catch (...) {
-    if (shape_thread.joinable()) shape_thread.join();
-    throw;
-  }
-  if (shape_thread.joinable()) shape_thread.join();
-  else measure_shape();
+  std::optional<detail::Side_work> shape_work;
+  if (mesh.number_of_faces() >= 50000) shape_work.emplace(Stage_progress{}, measure_shape);
+  const Validity v = check_mesh(mesh, quality); // its inverted quads counted by compute_quality
+  if (shape_work) shape_work->join();
+  else measure_shape({});
   timing["validity"] = P.done(t, "validity checked");
   if (v.inverted || !v.conformal) {
     const bool base_ok = !use_argyris && run.refined && [&] { const Validity b = check_mesh(run.base.mesh); return b.conformal && !b.inverted; }();
@@ -289,32 +270,21 @@ int cmd_mesh(const std::string& job_path, const std::string& dir, Overrides o, b
   const std::string vtu_format =
       enc == Vtu_encoding::ascii ? "VTK XML ASCII" : enc == Vtu_encoding::zlib ? "VTK XML appended, zlib" : "VTK XML appended, raw";
   const std::string msh_format = oo.ascii ? "Gmsh 4.1 ASCII" : "Gmsh 4.1 binary";
-  if (oo.vtu && oo.msh && std::thread::hardware_concurrency() > 1 && !one_thread()) {
+  if (oo.vtu && oo.msh && detail::Side_work::parallel()) {
     // The two files do not depend on each other: mesh.msh on a second thread beside mesh.vtu
-    // (both only read the mesh). Reported as one after the other.
+    // (both only read the mesh; detail::Side_work). Reported as one after the other.
     Sink& sv = out.open(out_path(dir, "mesh.vtu"));
     Sink& sm = out.open_also(out_path(dir, "mesh.msh"));
     double secs_msh = 0;
-    std::exception_ptr msh_error;
-    std::thread msh_thread([&] {
+    detail::Side_work msh_work({}, [&](const Stage_progress&) {
       const auto t0 = std::chrono::steady_clock::now();
-      try {
-        write_msh(sm, mesh, !oo.ascii);
-      } catch (...) {
-        msh_error = std::current_exception();
-      }
+      write_msh(sm, mesh, !oo.ascii);
       secs_msh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     });
-    try {
-      const auto tv = P.begin("writing mesh.vtu");
-      write_vtu(sv, mesh, enc);
-      timing["write_vtu"] = P.done(tv, "wrote mesh.vtu", megabytes(sv.position()) + ", " + vtu_format);
-    } catch (...) {
-      msh_thread.join();
-      throw;
-    }
-    msh_thread.join();
-    if (msh_error) std::rethrow_exception(msh_error);
+    const auto tv = P.begin("writing mesh.vtu");
+    write_vtu(sv, mesh, enc);
+    timing["write_vtu"] = P.done(tv, "wrote mesh.vtu", megabytes(sv.position()) + ", " + vtu_format);
+    msh_work.join(); // rethrows the writer's error
     P.line("wrote mesh.msh", secs_msh, megabytes(sm.position()) + ", " + msh_format);
     timing["write_msh"] = secs_msh;
     files["mesh.vtu"] = {{"format", vtu_format}, {"bytes", sv.position()}};
