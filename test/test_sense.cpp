@@ -12,6 +12,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 using namespace gearquad;
 
@@ -348,4 +350,45 @@ TEST_CASE("sense: make_pair_model and run_mesh take a left-driving job's mirror 
   Job explicit_div = reversed;
   explicit_div.seeding.explicit_divisions = true;
   CHECK_THROWS_WITH(driving_frame_job(explicit_div), Catch::Matchers::Contains("mesh.divisions"));
+}
+
+TEST_CASE("sense: a left-driving job's profile-CSV errors name the file's own curves", "[sense]") {
+  // The CSV's left_profile ends 0.05 mm away from its left_fillet's start: the left-driving job
+  // meshes the mirror image, but the message must name the curves as the file has them.
+  const std::string src = gq_test::file_contents(data + "/profiles/tip_relief.csv");
+  std::istringstream in(src);
+  std::string line, csv;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  std::size_t last_left_profile = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].rfind("left_profile,", 0) == 0) last_left_profile = i;
+  REQUIRE(last_left_profile > 0);
+  {
+    std::string& l = lines[last_left_profile];
+    const auto c1 = l.find(','), c2 = l.find(',', c1 + 1);
+    const double x = std::stod(l.substr(c1 + 1, c2 - c1 - 1)) + 0.05;
+    l = "left_profile," + std::to_string(x) + l.substr(c2);
+  }
+  for (const auto& l2 : lines) csv += l2 + "\n";
+  const std::string dir = gq_test::temp_dir("sense_csv_error");
+  Job job;
+  job.gears.resize(1);
+  job.gears[0].from_points = true;
+  job.gears[0].profile_csv = write_file(dir, "gap.csv", csv);
+  job.gears[0].profile.teeth = 20;
+  for (const Flank f : {right_flank, left_flank}) {
+    job.driving_flanks = f;
+    const Job frame = driving_frame_job(job);
+    CHECK(frame.gears[0].mirror_points == (f == left_flank));
+    try {
+      (void)make_tooth(frame, 1);
+      FAIL("a 0.05 mm gap between left_profile and left_fillet was accepted");
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      INFO(m);
+      CHECK(m.find("left_fillet must start where left_profile ends") != std::string::npos);
+      CHECK(m.find("right_fillet") == std::string::npos);
+    }
+  }
 }

@@ -260,7 +260,13 @@ Tooth make_tooth(const Job& job, int gear) {
   try {
     if (g.from_points) {
       Profile_points pts = read_profile_csv(g.profile_csv);
-      if (g.mirror_points) pts = mirrored_profile_points(pts);
+      if (g.mirror_points) {
+        // The tooth is built once from the points as the file gives them, so that an error names
+        // the file's own curves (its left_fillet, not the mirror image's right_fillet); the
+        // checks are symmetric, so what the mirror would refuse is refused here.
+        (void)make_profile_tooth(pts, g.profile);
+        pts = mirrored_profile_points(pts);
+      }
       return make_profile_tooth(pts, g.profile);
     }
     return make_rack_tooth(g.rack);
