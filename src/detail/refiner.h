@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <unordered_map>
 #include <vector>
 
@@ -207,7 +208,9 @@ struct Refiner {
   void flush_positions();
   void split(int ci);
   /// Splits leaves while `needs_split` asks, then balances; returns the balance splits.
-  std::size_t subdivide(const Split_test& needs_split);
+  /// `before_balance`, when given, is called once the split tests are done (to start work that
+  /// runs beside the balance: it must not touch the refiner).
+  std::size_t subdivide(const Split_test& needs_split, const std::function<void()>& before_balance = {});
   /// Strong 2:1 balance over the cells split since the last call; returns the splits it made.
   std::size_t balance();
 };
@@ -248,8 +251,31 @@ struct Centre_fit {
 };
 Centre_fit fit_template_centre(const Template_pieces& pieces, const Vec2& start, bool until_floor = false);
 
-/// The Surface_mesh of the leaves and their templates, with the gq_ maps (refinement/assembly.cpp).
+class Side_work;
+
+/// The refined mesh's storage: the Surface_mesh with its gq_ maps, allocated and first touched
+/// (the kernel zeroes every new page: about 240 MB at 10^6 elements) on a second thread, started
+/// before the subdivision's balance so that it runs beside the balance and the templates
+/// (refinement/assembly.cpp). Sized for the leaves and nodes the subdivision made, with
+/// capacity for the templates' pieces and nodes beyond; the assembly grows it to its bounds.
+class Refined_mesh_storage {
+public:
+  explicit Refined_mesh_storage(const Refiner& refiner);
+  ~Refined_mesh_storage(); // waits for the second thread
+  Refined_mesh_storage(const Refined_mesh_storage&) = delete;
+  Refined_mesh_storage& operator=(const Refined_mesh_storage&) = delete;
+  /// Waits for the storage (rethrows its error, e.g. bad_alloc).
+  void join();
+
+  Mesh mesh;
+  Gear_maps maps;
+private:
+  std::unique_ptr<Side_work> work_;
+};
+
+/// The Surface_mesh of the leaves and their templates, with the gq_ maps (refinement/assembly.cpp),
+/// built in `storage` (made after the subdivision, before the templates).
 Mesh assemble_refined_mesh(Refiner& refiner, const std::vector<int>& leaves, const std::vector<Template_choice>& choice,
-                           Refinement_report& report);
+                           Refinement_report& report, Refined_mesh_storage& storage);
 
 } // namespace gearquad::detail

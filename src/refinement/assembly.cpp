@@ -22,8 +22,10 @@ public:
   using H = Halfedge_index;
   static Mesh::size_type idx(std::size_t i) { return static_cast<Mesh::size_type>(i); }
 
-  // `m` has room for `halfedges` (more are made if needed; the tail is cut by the caller).
-  Halfedge_table(Mesh& m, std::size_t vertices, std::size_t halfedges) : m_(m), out_head_(vertices, -1), out_next_(halfedges) {}
+  // `m` has room for its halfedges (more are made if needed; the tail is cut by the caller).
+  // The lookup tables come made: `out_head` -1 for every vertex, `out_next` one per halfedge.
+  Halfedge_table(Mesh& m, std::vector<int>&& out_head, std::vector<int>&& out_next)
+      : m_(m), out_head_(std::move(out_head)), out_next_(std::move(out_next)) {}
   std::size_t edges() const { return used_ / 2; }
   /// Adds the quad v0 v1 v2 v3 as face `f` (counter-clockwise); false when an edge already has a
   /// face on this side (the face would overlap another or run clockwise).
@@ -99,8 +101,10 @@ class Assembler {
 public:
   // `m` has nv_max vertices, room for the edges and the faces to come (upper bounds, cut to the
   // used ones at finish()), so that the maps and the connectivity are written in place.
-  Assembler(Refiner& r, Mesh& m, const Gear_maps& maps, std::size_t nv_max, Refinement_report& rep)
-      : r_(r), m_(m), M_(maps), table_(m, nv_max, m.number_of_halfedges()), vid_(nv_max, -1), report_(rep) {
+  // The lookup tables come made (Halfedge_table's, and `vid` -1 for each of nv_max nodes).
+  Assembler(Refiner& r, Mesh& m, const Gear_maps& maps, std::size_t nv_max, std::vector<int>&& out_head,
+            std::vector<int>&& out_next, std::vector<int>&& vid, Refinement_report& rep)
+      : r_(r), m_(m), M_(maps), table_(m, std::move(out_head), std::move(out_next)), vid_(std::move(vid)), report_(rep) {
     order_.reserve(nv_max);
   }
 
@@ -281,11 +285,32 @@ private:
 
 } // namespace
 
+Refined_mesh_storage::Refined_mesh_storage(const Refiner& r) {
+  // Leaves so far: every split turned one leaf into four. Capacity for the templates (each adds
+  // at most three faces and two nodes to its leaf) and the closure's splits: untouched capacity
+  // costs no memory, exceeding it only a copy.
+  const std::size_t leaves = r.input.number_of_faces() + 3 * r.split_log.size(), nodes = r.pos.size();
+  const std::size_t fcap = leaves + leaves / 8 + 4096, vcap = nodes + nodes / 8 + 4096, ecap = vcap + fcap + 1;
+  auto make = [this, leaves, nodes, fcap, vcap, ecap](const Stage_progress&) {
+    maps = add_gear_maps(mesh);
+    mesh.reserve(static_cast<Mesh::size_type>(vcap), static_cast<Mesh::size_type>(ecap), static_cast<Mesh::size_type>(fcap));
+    mesh.resize(static_cast<Mesh::size_type>(nodes), static_cast<Mesh::size_type>(nodes + leaves + 1),
+                static_cast<Mesh::size_type>(leaves)); // E = V + F - 1 on a disk
+  };
+  if (leaves >= 20000 && Side_work::parallel()) work_ = std::make_unique<Side_work>(Stage_progress{}, make);
+  else make({});
+}
+
+Refined_mesh_storage::~Refined_mesh_storage() = default; // Side_work's destructor waits
+
+void Refined_mesh_storage::join() {
+  if (work_) work_->join();
+  work_.reset();
+}
+
 Mesh assemble_refined_mesh(Refiner& r, const std::vector<int>& leaves, const std::vector<Template_choice>& choice,
-                           Refinement_report& report) {
+                           Refinement_report& report, Refined_mesh_storage& storage) {
   count_subdivided(r, leaves, report);
-  Mesh m;
-  const Gear_maps M = add_gear_maps(m);
   std::size_t nfaces = 0, ntemplates = 0;
   for (int ci : leaves) {
     const int kind = choice[ci].kind;
@@ -293,14 +318,18 @@ Mesh assemble_refined_mesh(Refiner& r, const std::vector<int>& leaves, const std
     ntemplates += kind != 0;
   }
   const std::size_t nv_max = r.pos.size() + 2 * ntemplates;
-  m.resize(static_cast<Mesh::size_type>(nv_max), static_cast<Mesh::size_type>(nv_max + nfaces + 1),
-           static_cast<Mesh::size_type>(nfaces)); // E = V + F - 1 on a disk: room for the section's edges
-  Assembler a(r, m, M, nv_max, report);
+  const std::size_t nedges = nv_max + nfaces + 1; // E = V + F - 1 on a disk: room for the section's edges
+  // The lookup tables here while the mesh's storage may still be on its way.
+  std::vector<int> out_head(nv_max, -1), out_next(2 * nedges), vid(nv_max, -1);
+  storage.join();
+  Mesh& m = storage.mesh;
+  m.resize(static_cast<Mesh::size_type>(nv_max), static_cast<Mesh::size_type>(nedges), static_cast<Mesh::size_type>(nfaces));
+  Assembler a(r, m, storage.maps, nv_max, std::move(out_head), std::move(out_next), std::move(vid), report);
   for (int ci : leaves) a.leaf(ci, choice[ci]);
   a.finish(leaves, choice);
   report.new_elements_templates = m.number_of_faces() - report.subdivided_elements;
   report.new_nodes_templates = m.number_of_vertices() - report.subdivided_nodes;
-  return m;
+  return std::move(m);
 }
 
 } // namespace gearquad::detail

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 namespace gearquad {
 namespace {
@@ -90,10 +91,14 @@ Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Ref
   R.node_of = detail::Key_map(8 * nv);
 
   Refined_mesh out;
-  out.report.balance_splits = R.subdivide(split_test(o));
+  // The output mesh's storage is allocated on a second thread beside the balance and the
+  // templates, sized for the leaves before the balance (with room for more).
+  std::optional<detail::Refined_mesh_storage> storage;
+  out.report.balance_splits = R.subdivide(split_test(o), [&] { storage.emplace(R); });
+  if (!storage) storage.emplace(R);
   std::vector<detail::Template_choice> choice;
   const std::vector<int> leaves = detail::choose_templates(R, choice, out.report);
-  out.mesh = detail::assemble_refined_mesh(R, leaves, choice, out.report);
+  out.mesh = detail::assemble_refined_mesh(R, leaves, choice, out.report, *storage);
   out.report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }

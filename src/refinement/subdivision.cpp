@@ -53,7 +53,7 @@ void Refiner::flush_positions() {
 
 // Breadth first: the cells of one generation are tested (their corners' positions made by the
 // previous generation's splits, flushed before), their children queued for the next.
-std::size_t Refiner::subdivide(const Split_test& needs_split) {
+std::size_t Refiner::subdivide(const Split_test& needs_split, const std::function<void()>& before_balance) {
   std::deque<int> work;
   for (std::size_t ci = 0; ci < cells.size(); ++ci) if (cells[ci].child < 0) work.push_back(static_cast<int>(ci));
   struct Deferred { // positions deferred within this call, also when a test throws
@@ -75,6 +75,7 @@ std::size_t Refiner::subdivide(const Split_test& needs_split) {
         for (int k = 0; k < 4; ++k) work.push_back(cells[ci].child + k);
       }
     }
+    if (before_balance) before_balance();
     splits = balance(); // reads no position
   }
   flush_positions();
