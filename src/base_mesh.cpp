@@ -1,10 +1,13 @@
 #include "gearquad/base_mesh.h"
 #include "detail/quad_builder.h"
+#include "detail/side_work.h"
 #include "gearquad/error.h"
 #include "gearquad/mesh_checks.h"
 #include "gearquad/quality.h"
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <type_traits>
 #include <cmath>
 
@@ -119,6 +122,21 @@ Tooth_template build_template(const Decomposition& d, const Seeds& s) {
 
 const char* patch_letter = "ABCDEFGH";
 
+// The section's vertex and face counts before the template is built (the vertices counted
+// per tooth, so an upper bound when neighbouring teeth share their rim sides).
+struct Size_bound { std::size_t vertices = 0, faces = 0; };
+Size_bound size_bound(const Seeds& s, int teeth) {
+  auto divisions = [&](int c) { return static_cast<std::size_t>(std::max(0, s.n(c))); };
+  std::size_t nodes = 16, quads = 0;
+  for (int c = 1; c <= 23; ++c) nodes += divisions(c) > 0 ? divisions(c) - 1 : 0;
+  for (const Patch& P : patches()) {
+    const std::size_t nx = divisions(P.sides[side_bottom].curve), ny = divisions(P.sides[side_left].curve);
+    nodes += nx > 0 && ny > 0 ? (nx - 1) * (ny - 1) : 0;
+    quads += nx * ny;
+  }
+  return {nodes * teeth, quads * teeth};
+}
+
 } // namespace
 
 Vec2 patch_point(const Decomposition& d, int patch, double xi, double eta) {
@@ -160,8 +178,21 @@ Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
   const Decomposition& d = model.decomposition;
   const Seeds& s = model.seeds;
   const auto t0 = Clock::now();
-  Tooth_template T = build_template(d, s);
   const int N = section.size();
+  Mesh m;
+  Gear_maps M = add_gear_maps(m);
+  // The mesh's arrays (about 240 MB at 10^6 elements, the kernel zeroing every new page on its
+  // first touch) are touched on a second thread while the template and the node tables are
+  // built, then emptied with their capacity kept: the vertices and faces below are pushed into
+  // pages already there. Only a size bound is known here; a larger mesh reserves anew below.
+  std::optional<detail::Side_work> prefault;
+  if (const Size_bound b = size_bound(s, N); b.faces >= 50000 && detail::Side_work::parallel())
+    prefault.emplace(Stage_progress{}, [&m, b](const Stage_progress&) {
+      m.resize(static_cast<Mesh::size_type>(b.vertices), static_cast<Mesh::size_type>(b.vertices + b.faces + 1),
+               static_cast<Mesh::size_type>(b.faces));
+      m.resize(0, 0, 0);
+    });
+  Tooth_template T = build_template(d, s);
   const std::size_t nt = T.pos.size();
   std::vector<std::vector<int>> gid(N, std::vector<int>(nt, -1));
   int next = 0;
@@ -178,10 +209,9 @@ Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
     for (std::size_t k = 0; k < nt; ++k)
       if (g[k] < 0) g[k] = next++;
   }
-  Mesh m;
   const std::size_t nf = T.quads.size() * N;
+  if (prefault) prefault->join();
   // Maps first, then reserve, so that every property array is sized once (E = V + F - 1 for a disk).
-  Gear_maps M = add_gear_maps(m);
   m.reserve(next, next + nf + 1, nf);
   std::vector<char> made(next, 0);
   std::vector<Vec2> gpos(next);
