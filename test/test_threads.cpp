@@ -156,3 +156,30 @@ TEST_CASE("threads: a refinement on two threads gives the one-thread mesh, maps 
               a.boundary[v].t != b.boundary[v].t;
   CHECK(differ == 0);
 }
+
+TEST_CASE("threads: a base mesh whose arrays were first touched on a second thread equals the one-thread mesh", "[threads]") {
+  // 3 teeth at nseg 32: 81,192 elements, above the size at which make_base_mesh touches the
+  // mesh's arrays on a second thread while the template is built.
+  Seeding_options so;
+  so.nseg = 32;
+  const Section s = make_section(make_rack_tooth(gq_test::paper_gear()), 3);
+  Base_mesh bm[2];
+  for (int one = 0; one < 2; ++one) bm[one] = with_threads(one == 1, [&] { return make_base_mesh(s, so); });
+  REQUIRE(bm[0].mesh.number_of_faces() >= 50000);
+  CHECK(bm[0].mesh.is_valid(false));
+  CHECK(bm[0].mesh.number_of_vertices() == bm[1].mesh.number_of_vertices());
+  CHECK(bm[0].mesh.number_of_halfedges() == bm[1].mesh.number_of_halfedges());
+  CHECK(bm[0].mesh.number_of_faces() == bm[1].mesh.number_of_faces());
+  CHECK(bm[0].mesh.number_of_removed_vertices() + bm[0].mesh.number_of_removed_faces() == 0);
+  CHECK(mesh_vtu(bm[0].mesh, Vtu_encoding::raw) == mesh_vtu(bm[1].mesh, Vtu_encoding::raw));
+  CHECK(mesh_msh(bm[0].mesh, true) == mesh_msh(bm[1].mesh, true));
+  const Gear_maps a = gear_maps(bm[0].mesh, "test"), b = gear_maps(bm[1].mesh, "test");
+  std::size_t differ = 0;
+  for (Face_index f : bm[0].mesh.faces())
+    differ += a.corners[f].uv != b.corners[f].uv || a.quality[f] != b.quality[f] || a.patch[f] != b.patch[f] || a.tooth[f] != b.tooth[f];
+  for (Vertex_index v : bm[0].mesh.vertices())
+    differ += a.logical[v].xi != b.logical[v].xi || a.logical[v].eta != b.logical[v].eta || a.boundary[v].curve != b.boundary[v].curve ||
+              a.boundary[v].t != b.boundary[v].t;
+  for (Edge_index e : bm[0].mesh.edges()) differ += a.curve[e].curve != b.curve[e].curve || a.curve[e].tooth != b.curve[e].tooth;
+  CHECK(differ == 0);
+}
