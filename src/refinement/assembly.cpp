@@ -204,7 +204,7 @@ private:
     m_.resize(static_cast<Mesh::size_type>(vertices), m_.number_of_edges(), static_cast<Mesh::size_type>(faces));
   }
 
-  int vertex(int n, int face, const Dyadic& d) {
+  [[gnu::always_inline]] int vertex(int n, int face, const Dyadic& d) { // inlined into add_face (as before the storage split)
     if (static_cast<std::size_t>(n) >= vid_.size()) vid_.resize(2 * n + 1, -1);
     if (vid_[n] < 0) {
       if (order_.size() >= m_.number_of_vertices()) grow(2 * order_.size() + 16, m_.number_of_faces());
