@@ -2,6 +2,7 @@
 // and balance, transition templates, assembly (detail/refiner.h).
 #include "detail/refiner.h"
 #include "detail/exact.h"
+#include "detail/side_work.h"
 #include "gearquad/error.h"
 
 #include <algorithm>
@@ -81,14 +82,22 @@ Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Ref
   check_areas(o);
   for (std::size_t f = 0; f < o.fields.size(); ++f)
     if (!o.fields[f]) throw Error("level field " + std::to_string(f) + " is empty");
+  // The node table (32 MB at 10^6 elements, its pages zeroed by the kernel on first touch) is
+  // made on a second thread beside the refiner's per-face setup.
+  const std::size_t nf = mesh.number_of_faces(), nv = mesh.number_of_vertices();
+  detail::Key_map node_table;
+  std::optional<detail::Side_work> table_work;
+  auto make_table = [&node_table, nv](const Stage_progress&) { node_table = detail::Key_map(8 * nv); };
+  if (nv >= 20000) table_work.emplace(Stage_progress{}, make_table); // runs here when there is no second core
   detail::Refiner R(model, mesh);
   // Capacity for deep refinement up front: reserved pages that are never touched cost nothing,
   // while regrowing these arrays copies them and faults their pages twice.
-  const std::size_t nf = mesh.number_of_faces(), nv = mesh.number_of_vertices();
   R.cells.reserve(32 * nf + 1024);
   R.pos.reserve(32 * nv + 1024);
   R.origin.reserve(32 * nv + 1024);
-  R.node_of = detail::Key_map(8 * nv);
+  if (table_work) table_work->join();
+  else make_table({});
+  R.node_of = std::move(node_table);
 
   Refined_mesh out;
   // The output mesh's storage is allocated on a second thread beside the balance and the
