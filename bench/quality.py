@@ -123,6 +123,30 @@ def oddy(q):
     return m
 
 
+def vtu_cells(path):
+    """The Int32 and Float64 cell arrays of an ASCII .vtu (gearquad's), by name."""
+    text = open(path).read()
+    cells = text[text.index("<CellData"):]
+    out = {}
+    for m in re.finditer(r'<DataArray type="(Int32|Float64)" Name="([a-z_]+)" format="ascii">\n(.*?)</DataArray>', cells, re.S):
+        conv = int if m.group(1) == "Int32" else float
+        out[m.group(2)] = [conv(v) for v in m.group(3).split()]
+    return out
+
+
+def classes(path):
+    """f_O by element class: template-1 pieces, template-2 pieces, untouched base elements
+    (level 0), refined elements (level > 0, no template): count, average, maximum, and how much
+    each class adds to the mesh's average (its f_O sum over all elements)."""
+    c = vtu_cells(path)
+    n = len(c["oddy"])
+    groups = {}
+    for f, t, lv in zip(c["oddy"], c["transition"], c["level"]):
+        k = "template1" if t == 1 else "template2" if t == 2 else "base" if lv == 0 else "refined"
+        groups.setdefault(k, []).append(f)
+    return {k: dict(count=len(v), avg=sum(v) / len(v), max=max(v), share=sum(v) / n) for k, v in sorted(groups.items())}
+
+
 def quality(gq, msh):
     r = run([gq, "quality", msh, "--json"])
     if r.returncode == 3:  # measured, with inverted elements (q["inverted"] > 0): the caller rejects it
@@ -226,7 +250,7 @@ def main():
             text = text.replace(m.group(0), 'profile_csv = "%s"' % os.path.basename(m.group(1)))
         jp = os.path.join(d, "job.toml")
         open(jp, "w").write(text)
-        r = run([gq, "mesh", jp, "-o", d, "--quiet", "--ascii", "--formats", "msh"])
+        r = run([gq, "mesh", jp, "-o", d, "--quiet", "--ascii", "--formats", "msh,vtu"])
         row = dict(name=name, what=what)
         if r.returncode:
             row["error"] = r.stderr.strip().splitlines()[-1]
@@ -236,7 +260,7 @@ def main():
         rep = json.load(open(os.path.join(d, "report.json")))
         q = quality(gq, os.path.join(d, "mesh.msh"))
         row.update(elements=q["elements"], oddy_max=q["oddy_max"], oddy_avg=q["oddy_avg"], sj_min=q["scaled_jacobian_min"],
-                   smoothing_s=rep.get("timing_s", {}).get("smoothing"))
+                   smoothing_s=rep.get("timing_s", {}).get("smoothing"), classes=classes(os.path.join(d, "mesh.vtu")))
         ours = read_msh(os.path.join(d, "mesh.msh"))
         svg = ['<svg xmlns="http://www.w3.org/2000/svg" width="640" height="330" viewBox="0 0 640 330">']
         part, row["worst"] = worst_panel(ours, 10, "gearquad")
@@ -285,6 +309,15 @@ def main():
               if g else "– | – | – | – | –")
         md.append("| %s | %d | %.2f | %.3f | %.3f | (%.2f, %.2f) | %s |" % (r["what"], r["elements"], r["oddy_max"], r["oddy_avg"],
                                                                         r["sj_min"], w[0], w[1], gs))
+    md += ["", "f_O by element class (count / average / max / share of the mesh average):", "",
+           "| tooth | template 1 pieces | template 2 pieces | refined (no template) | base (level 0) |", "|---|---|---|---|---|"]
+    for r in rows:
+        if "error" in r:
+            continue
+        cl = r["classes"]
+        cell = lambda k: ("%d / %.3f / %.2f / %.3f" % (cl[k]["count"], cl[k]["avg"], cl[k]["max"], cl[k]["share"])
+                          if k in cl else "–")
+        md.append("| %s | %s | %s | %s | %s |" % (r["name"], cell("template1"), cell("template2"), cell("refined"), cell("base")))
     open(os.path.join(a.out, "quality.md"), "w").write("\n".join(md) + "\n")
     json.dump(dict(sets=a.set, rows=rows), open(os.path.join(a.out, "quality.json"), "w"), indent=1)
     print("\n".join(md))

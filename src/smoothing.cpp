@@ -53,6 +53,7 @@ struct Node_faces {
     double opp = 0;       // f_O of the corner at P2
     bool opp_sure = true; // the corner at P2 turns left clearly (all_positive's rounding bound)
     int kv = 0;           // the node's index among the face's corners
+    double sj_keep = 0, ratio_keep = 0; // the shape floor the face must stay above (shape_ok)
   };
   // The three corners that move with the node x: their edge vectors and metric terms.
   struct Corners {
@@ -103,7 +104,37 @@ struct Node_faces {
       h = std::min(h, norm(F.P1 - x));
       h = std::min(h, norm(F.P2 - x));
       h = std::min(h, norm(F.P3 - x));
+      // A face above the shape floor (mesh_checks.h) stays above it; one below gets no worse.
+      double sj, ratio;
+      shape(F, x, sj, ratio);
+      F.sj_keep = std::min(scaled_jacobian_floor, sj);
+      F.ratio_keep = std::min(edge_ratio_floor, ratio);
     }
+  }
+  // The smallest scaled Jacobian and the edge ratio of face F with the node at x, as
+  // check_shape_floor computes them.
+  static void shape(const Face& F, const Vec2& x, double& sj, double& ratio) {
+    const Vec2 p[4] = {x, F.P1, F.P2, F.P3};
+    sj = 1e300;
+    double shortest = 1e300, longest = 0;
+    for (int c = 0; c < 4; ++c) {
+      const Vec2 a = p[(c + 1) % 4] - p[c], b = p[(c + 3) % 4] - p[c];
+      sj = std::min(sj, cross(a, b) / (norm(a) * norm(b)));
+      shortest = std::min(shortest, norm(a));
+      longest = std::max(longest, norm(a));
+    }
+    ratio = longest > 0 ? shortest / longest : 0.0;
+    if (!(sj >= 0)) sj = 0;
+  }
+  // No face drops below its shape floor with the node at x (f_O alone lets a move that lowers
+  // the node's mean squeeze one element's angle under the floor: two random designs, 0.021).
+  bool shape_ok(const Vec2& x) const {
+    for (int i = 0; i < n; ++i) {
+      double sj, ratio;
+      shape(f[i], x, sj, ratio);
+      if (sj < f[i].sj_keep || ratio < f[i].ratio_keep) return false;
+    }
+    return true;
   }
   Corners corners(const Face& F, const Vec2& x) const {
     Corners C;
@@ -352,7 +383,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         if (cap < alpha) alpha = cap;
         for (int it = 0; it < 30; ++it, alpha *= 0.5) {
           const Vec2 y = x + step * alpha;
-          if (NF.objective_below(y, f0) && NF.all_positive(y)) {
+          if (NF.objective_below(y, f0) && NF.all_positive(y) && NF.shape_ok(y)) {
             pos[vi] = y;
             max_move = std::max(max_move, norm(y - x) / h);
             moved[vi] = 1;
@@ -375,7 +406,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
           double t = s.t + alpha * step;
           t = std::clamp(t, s.lo + 0.1 * (s.t - s.lo), s.hi - 0.1 * (s.hi - s.t));
           const Vec2 y = at(t);
-          if (NF.objective_below(y, f0) && NF.all_positive(y)) {
+          if (NF.objective_below(y, f0) && NF.all_positive(y) && NF.shape_ok(y)) {
             max_move = std::max(max_move, norm(y - x) / h);
             pos[vi] = y;
             s.t = t;
