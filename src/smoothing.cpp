@@ -53,7 +53,6 @@ struct Node_faces {
     double opp = 0;       // f_O of the corner at P2
     bool opp_sure = true; // the corner at P2 turns left clearly (all_positive's rounding bound)
     int kv = 0;           // the node's index among the face's corners
-    double sj_keep = 0, ratio_keep = 0; // the shape floor the face must stay above (shape_ok)
   };
   // The three corners that move with the node x: their edge vectors and metric terms.
   struct Corners {
@@ -66,6 +65,11 @@ struct Node_faces {
   std::vector<Face> f;
   int n = 0;
   int power = 1; // the objective is the mean of f_O^power over the faces
+  // power >= 2: each face's term also sums its four corners' values^power. f_O (the largest
+  // corner) alone is not smooth where two corners tie, and the node stops at such kinks with the
+  // other corners left as they are; the corner sum gives every corner a say (measured on the
+  // 13 meshes of bench/quality.py: f_O max and average lower on every one).
+  bool corner_sum = false;
 
   double pw(double v) const {
     double r = v;
@@ -104,12 +108,25 @@ struct Node_faces {
       h = std::min(h, norm(F.P1 - x));
       h = std::min(h, norm(F.P2 - x));
       h = std::min(h, norm(F.P3 - x));
-      // A face above the shape floor (mesh_checks.h) stays above it; one below gets no worse.
-      double sj, ratio;
-      shape(F, x, sj, ratio);
-      F.sj_keep = std::min(scaled_jacobian_floor, sj);
-      F.ratio_keep = std::min(edge_ratio_floor, ratio);
     }
+    x0 = x;
+  }
+  Vec2 x0; // the node where set() found it
+  // Face F with the node at x at or above both floors, by squares (no roots; the floors raised
+  // by 1e-9 so that check_shape_floor's rounding agrees).
+  static bool above_floor(const Face& F, const Vec2& x) {
+    constexpr double sj2 = scaled_jacobian_floor * scaled_jacobian_floor * (1 + 1e-9);
+    constexpr double r2 = edge_ratio_floor * edge_ratio_floor * (1 + 1e-9);
+    const Vec2 p[4] = {x, F.P1, F.P2, F.P3};
+    double shortest = inf, longest = 0;
+    for (int c = 0; c < 4; ++c) {
+      const Vec2 a = p[(c + 1) % 4] - p[c], b = p[(c + 3) % 4] - p[c];
+      const double aa = dot(a, a), cr = cross(a, b);
+      if (!(cr > 0) || !(cr * cr >= sj2 * aa * dot(b, b))) return false;
+      shortest = std::min(shortest, aa);
+      longest = std::max(longest, aa);
+    }
+    return shortest >= r2 * longest;
   }
   // The smallest scaled Jacobian and the edge ratio of face F with the node at x, as
   // check_shape_floor computes them.
@@ -128,11 +145,14 @@ struct Node_faces {
   }
   // No face drops below its shape floor with the node at x (f_O alone lets a move that lowers
   // the node's mean squeeze one element's angle under the floor: two random designs, 0.021).
+  // A face above the floor (mesh_checks.h) at x0 stays above it; one below gets no worse.
   bool shape_ok(const Vec2& x) const {
     for (int i = 0; i < n; ++i) {
-      double sj, ratio;
+      if (above_floor(f[i], x)) continue;
+      double sj, ratio, sj0, ratio0;
       shape(f[i], x, sj, ratio);
-      if (sj < f[i].sj_keep || ratio < f[i].ratio_keep) return false;
+      shape(f[i], x0, sj0, ratio0);
+      if (sj < std::min(scaled_jacobian_floor, sj0) || ratio < std::min(edge_ratio_floor, ratio0)) return false;
     }
     return true;
   }
@@ -161,9 +181,16 @@ struct Node_faces {
     const Corners C = corners(f[i], x);
     return std::max(std::max(std::max(std::max(0.0, C.c0), C.c1), f[i].opp), C.c3);
   }
+  // Face i's term of the objective: f_O^power, with corner_sum plus each corner's value^power.
+  double term(int i, const Vec2& x) const {
+    if (!corner_sum) return pw(face_oddy(i, x));
+    const Corners C = corners(f[i], x);
+    const double m = std::max(std::max(std::max(std::max(0.0, C.c0), C.c1), f[i].opp), C.c3);
+    return pw(m) + (((pw(C.c0) + pw(C.c1)) + pw(f[i].opp)) + pw(C.c3));
+  }
   double objective(const Vec2& x) const {
     double s = 0;
-    for (int i = 0; i < n; ++i) s += pw(face_oddy(i, x));
+    for (int i = 0; i < n; ++i) s += term(i, x);
     return s / n;
   }
   // objective(x) < f0. The partial sums of non-negative terms never decrease (rounding is
@@ -171,7 +198,7 @@ struct Node_faces {
   bool objective_below(const Vec2& x, double f0) const {
     double s = 0;
     for (int i = 0; i < n; ++i) {
-      s += pw(face_oddy(i, x));
+      s += term(i, x);
       if (!(s / n < f0)) return false;
     }
     return s / n < f0;
@@ -216,9 +243,17 @@ struct Node_faces {
         if (c[k] > m) { m = c[k]; best = k; }
         fm = std::max(fm, c[k]);
       }
-      s += pw(fm);
       const double wt = power == 1 ? 1.0 : dpw(fm);
       Vec2 fa, fb;
+      if (corner_sum) {
+        // Every corner that moves with the node, weighted by its own value (term()'s sum).
+        s += pw(fm) + (((pw(C.c0) + pw(C.c1)) + pw(F.opp)) + pw(C.c3));
+        if (C.J0 > 0) { corner_gradient(C.u, C.w, C.uu, C.ww, C.g12_0, C.J0, dpw(C.c0), &fa, &fb); g += -(fa + fb); }
+        if (C.J1 > 0) { corner_gradient(F.A1, C.bu, F.A1A1, C.uu, C.g12_1, C.J1, dpw(C.c1), nullptr, &fb); g += fb; }
+        if (C.J3 > 0) { corner_gradient(C.aw, F.B3, C.ww, F.B3B3, C.g12_3, C.J3, dpw(C.c3), &fa, nullptr); g += fa; }
+      } else {
+        s += pw(fm);
+      }
       switch ((best - F.kv + 4) % 4) {
         case 0: // the node's own corner: both edges move with it
           if (!(C.J0 > 0)) break;
@@ -335,6 +370,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   Node_faces NF;
   if (o.power < 1 || o.power > 16) throw Error("smoothing power = " + std::to_string(o.power) + ": must be within 1..16");
   NF.power = o.power;
+  NF.corner_sum = o.power >= 2; // power 1 stays the paper's objective, the average f_O at the node
   auto stats = [&] {
     double s = 0, mx = 0;
     for (std::size_t f = 0; f < faces.size(); ++f) { const double q = L.face_oddy(static_cast<int>(f), -1, {}); s += q; mx = std::max(mx, q); }

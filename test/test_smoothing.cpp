@@ -149,8 +149,9 @@ TEST_CASE("smoothing: CGAL named parameters set the sweeps and pin constrained v
 
 // The goal of issue 11 for the paper's example (three teeth, Table 3, 10 sweeps) with the default
 // smoothing (sliding boundary, power 2): f_O max <= 3, min scaled Jacobian >= 0.5, all quads, valid.
-// (The average goal, 0.30, is not reached: 0.64; bench/quality.py and README.)
-TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 3 and scaled Jacobian 0.5", "[smoothing]") {
+// With the corners' sum in the objective: 2.30 / 0.597 / 0.705 (before it 2.60 / 0.642 / 0.680,
+// which fails the three bounds below). The average goal, 0.30, is not reached (README).
+TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 2.4, average 0.61, scaled Jacobian 0.7", "[smoothing]") {
   Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
   Run_options o;
   o.smooth = false;
@@ -165,9 +166,9 @@ TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 
   CHECK(q.elements == 1793);
   CHECK(q.triangles == 0);
   CHECK(q.inverted == 0);
-  CHECK(q.oddy_max <= 3.0);
-  CHECK(q.oddy_avg < 0.7);
-  CHECK(q.scaled_jacobian_min >= 0.5);
+  CHECK(q.oddy_max <= 2.4);
+  CHECK(q.oddy_avg <= 0.61);
+  CHECK(q.scaled_jacobian_min >= 0.70);
   CHECK(check_mesh(m).inverted == 0);
 }
 

@@ -2,7 +2,10 @@
 //
 // Each free node in turn (Gauss-Seidel sweeps) moves by the modified Newton step
 // x <- x - alpha H^-1 G on its local objective, the mean of f_O^power of the elements around
-// it (Knupp's local approach; power 1 is the paper's average, the default 2): G analytic (the active corner of each element), H by central
+// it (Knupp's local approach; power 1 is the paper's average, the default 2), with power >= 2 each
+// element's term plus its four corners' values^power (smooth where corners tie; README, "Mesh
+// quality"); no move takes an element below the shape floor (mesh_checks.h) or, already
+// below it, further down: G analytic (the active corner of each element), H by central
 // differences of G and made positive definite (eigenvalues clamped), alpha halved until the
 // step lowers the objective and no adjacent element inverts (exact orientation test).
 #pragma once
