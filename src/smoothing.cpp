@@ -53,6 +53,7 @@ struct Node_faces {
     double opp = 0;       // f_O of the corner at P2
     bool opp_sure = true; // the corner at P2 turns left clearly (all_positive's rounding bound)
     int kv = 0;           // the node's index among the face's corners
+    mutable double fo_last = inf; // f_O at the last point term() took
   };
   // The three corners that move with the node x: their edge vectors and metric terms.
   struct Corners {
@@ -146,9 +147,12 @@ struct Node_faces {
   // No face drops below its shape floor with the node at x (f_O alone lets a move that lowers
   // the node's mean squeeze one element's angle under the floor: two random designs, 0.021).
   // A face above the floor (mesh_checks.h) at x0 stays above it; one below gets no worse.
+  // Called after objective_below(x) was true (every face's term taken at x): a corner of f_O
+  // <= 100 has scaled Jacobian >= 1/sqrt(51) = 0.14 and its edges' ratio >= 0.070, so the face's
+  // edges are within 0.0049 of each other, both far above the floors (0.05, 0.001).
   bool shape_ok(const Vec2& x) const {
     for (int i = 0; i < n; ++i) {
-      if (above_floor(f[i], x)) continue;
+      if (f[i].fo_last <= 100.0 || above_floor(f[i], x)) continue;
       double sj, ratio, sj0, ratio0;
       shape(f[i], x, sj, ratio);
       shape(f[i], x0, sj0, ratio0);
@@ -182,10 +186,12 @@ struct Node_faces {
     return std::max(std::max(std::max(std::max(0.0, C.c0), C.c1), f[i].opp), C.c3);
   }
   // Face i's term of the objective: f_O^power, with corner_sum plus each corner's value^power.
+  // Keeps the face's f_O in fo_last (shape_ok).
   double term(int i, const Vec2& x) const {
-    if (!corner_sum) return pw(face_oddy(i, x));
+    if (!corner_sum) return pw(f[i].fo_last = face_oddy(i, x));
     const Corners C = corners(f[i], x);
     const double m = std::max(std::max(std::max(std::max(0.0, C.c0), C.c1), f[i].opp), C.c3);
+    f[i].fo_last = m;
     return pw(m) + (((pw(C.c0) + pw(C.c1)) + pw(f[i].opp)) + pw(C.c3));
   }
   double objective(const Vec2& x) const {
