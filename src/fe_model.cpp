@@ -126,12 +126,14 @@ void check_model_mesh(const Pair_gear& g, const std::string& which) {
                 "; try another mesh.nseg, leave out mesh.counts_per_nseg, or a coarser contact refinement");
 }
 
-// Every tooth pair of the deck (the touching ones and the open ones the caller did not give; the
-// Job overload gives them, for the refinement) in tooth order, with its unloaded gap; returns
+// Every tooth pair of the deck (the touching ones and, unless the caller found them already as
+// the Job overload does for the refinement, the open ones) in tooth order, with its unloaded gap; returns
 // the binding pair (the smallest gap), which sets the overlap turn.
-std::size_t contacts_with_gaps(Fe_model& m, const Section& s1, const Section& s2, double a, const Model_options& o) {
-  for (const Pair_contact& pc : open_flank_contacts(s1, s2, a, m.contact, o.open_contact_gap))
-    m.contact.contacts.push_back(pc.point);
+std::size_t contacts_with_gaps(Fe_model& m, const Section& s1, const Section& s2, double a, const Model_options& o,
+                               bool open_included) {
+  if (!open_included)
+    for (const Pair_contact& pc : open_flank_contacts(s1, s2, a, m.contact, o.open_contact_gap))
+      m.contact.contacts.push_back(pc.point);
   std::stable_sort(m.contact.contacts.begin(), m.contact.contacts.end(),
                    [](const Contact_point& x, const Contact_point& y) { return x.tooth1 < y.tooth1; });
   std::size_t binding = 0;
@@ -156,7 +158,7 @@ Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result&
   m.facewidth = data.facewidth;
   m.torque = data.torque;
   m.contact = contact;
-  const std::size_t binding = contacts_with_gaps(m, gear1.section, gear2.section, data.centre_distance, o);
+  const std::size_t binding = contacts_with_gaps(m, gear1.section, gear2.section, data.centre_distance, o, data.open_contacts_included);
   // Turn gear 2 into gear 1 by the overlap: the lever is the binding contact normal's distance from O2.
   const Tooth& t2 = gear2.section.tooth;
   const double lever2 =

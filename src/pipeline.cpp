@@ -47,7 +47,6 @@ double flank_node_spacing(const Mesh& mesh, int tooth, double t) {
 
 namespace {
 
-
 // Whether gear 2's flank spacing at `level` is more than sqrt(2) times gear 1's, i.e. a finer
 // gear 2 level is nearer gear 1's spacing in ratio (compared squared).
 bool master_too_coarse(const std::array<double, 2>& base_size, const std::array<int, 2>& level) {
@@ -222,56 +221,66 @@ Mesh_run run_mesh(const Job& job_in, const Run_options& o) {
   return run_mesh(job, tooth, contact, o);
 }
 
-Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_progress& progress) {
-  // A left-driving job is modelled as its mirror image driven clockwise (job.h); idempotent.
-  const Job job = driving_frame_job(job_in);
+namespace {
+
+// The phases of make_pair_model(Job).
+
+void check_pair_job(const Job& job, const Model_options& o) {
   if (job.gears.size() < 2 || !(job.centre_distance > 0.0))
     throw Error("the job '" + job.path + "' describes no pair: give [gear2] and [pair] centre_distance");
   if (!(job.torque > 0.0)) throw Error("job key 'pair.torque' must be positive (N m on gear 1)");
   if (!(job.youngs_modulus > 0.0) || !(job.poisson_ratio > -1.0 && job.poisson_ratio < 0.5))
     throw Error("job keys 'material.youngs_modulus' and 'material.poisson_ratio' must describe an elastic solid");
   if (o.method != "proposed" && o.method != "argyris") throw Error("method '" + o.method + "': use proposed or argyris");
-  const std::array<Tooth, 2> teeth{make_tooth(job, 1), make_tooth(job, 2)};
-  // The pair checks first (interference, no contact, unreachable centre distance are errors with
-  // the range that works); their contact analysis is the model's.
+}
+
+// Each gear's stages with the model's options; `progress` prefixes the stage names "gear k: ".
+Run_options gear_run_options(int gear, const Model_options& o, const Stage_progress& progress) {
+  Run_options r;
+  r.gear = gear;
+  r.nseg = o.nseg;
+  r.refine = o.refine;
+  r.smooth = o.smooth;
+  if (progress) {
+    const std::string prefix = "gear " + std::to_string(gear) + ": ";
+    r.progress = [progress, prefix](const std::string& s, double secs, const std::string& d) { progress(prefix + s, secs, d); };
+  }
+  return r;
+}
+
+// The pair at the model's position and every contact of the model: the pair analysis's touching
+// pairs (the pair checks: interference, no contact, unreachable centre distance are errors with
+// the range that works), then the flank pairs open within o.open_contact_gap, found once here
+// (Pair_data::open_contacts_included) and refined as the touching ones.
+struct Model_position {
+  Pair_analysis pair;     ///< with the open contacts appended
+  Contact_result contact; ///< the contacts of the deck
+};
+
+Model_position analyse_model_position(const Job& job, const std::array<Tooth, 2>& teeth, const Stage_progress& progress) {
   Pair_analysis_options po;
   po.at_pitch_point = job.refinement.at_pitch_point;
   po.rotation1 = job.refinement.rotation_deg * pi / 180.0;
-  // Both base meshes once: the contact refinement measures them, run_mesh goes on from them.
-  // They do not depend on the pair analysis: made beside it (detail/side_work.h).
-  std::array<Run_options, 2> ro;
-  std::array<Base_mesh, 2> base;
-  for (int g = 0; g < 2; ++g) {
-    ro[g].gear = g + 1;
-    ro[g].nseg = o.nseg;
-    ro[g].refine = o.refine;
-    ro[g].smooth = o.smooth;
+  Model_position m;
+  m.pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
+  m.contact = Contact_result{m.pair.rotation1, m.pair.rotation2, {}};
+  for (const Pair_contact& pc : m.pair.contacts) m.contact.contacts.push_back(pc.point);
+  if (m.contact.contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
+  return m;
+}
+
+void add_open_contacts(Model_position& m, const std::array<Base_mesh, 2>& base, double centre_distance, const Model_options& o) {
+  for (const Pair_contact& pc : open_flank_contacts(base[0].section, base[1].section, centre_distance, m.contact, o.open_contact_gap)) {
+    m.pair.contacts.push_back(pc);
+    m.contact.contacts.push_back(pc.point);
   }
-  auto with_progress = [](Run_options r, const Stage_progress& p) {
-    if (p) {
-      const std::string prefix = "gear " + std::to_string(r.gear) + ": ";
-      r.progress = [p, prefix](const std::string& s, double secs, const std::string& d) { p(prefix + s, secs, d); };
-    }
-    return r;
-  };
-  detail::Side_work bases(progress, [&](const Stage_progress& p) {
-    for (int g = 0; g < 2; ++g) base[g] = run_base_mesh(job, teeth[g], with_progress(ro[g], p));
-  });
-  Pair_analysis pair = stage(progress, "pair analysis", [&] { return analyse_pair(teeth[0], teeth[1], job.centre_distance, po); });
-  std::optional<Contact_result> contact = Contact_result{pair.rotation1, pair.rotation2, {}};
-  for (const Pair_contact& pc : pair.contacts) contact->contacts.push_back(pc.point);
-  if (contact->contacts.empty()) throw Error("the tooth contact analysis found no contact at this position");
-  bases.join();
-  const std::array<Run_options, 2> bare = ro;
-  for (int g = 0; g < 2; ++g) ro[g] = with_progress(ro[g], progress);
-  // Flank pairs open at the start within o.open_contact_gap: contacts of the model, refined as the touching ones.
-  for (const Pair_contact& pc : open_flank_contacts(base[0].section, base[1].section, job.centre_distance, *contact, o.open_contact_gap)) {
-    pair.contacts.push_back(pc);
-    contact->contacts.push_back(pc.point);
-  }
-  // The model's own contact refinement goes on top of the job's areas: the job's circle at Q when
-  // [model] gives both contact_level and contact_radius, else the automatic one at every contact.
-  Pair_analysis pair_out = pair;
+}
+
+// The model's own contact refinement on top of the job's areas, per gear: the job's circle at Q
+// when [model] gives both contact_level and contact_radius, else the automatic one at every
+// contact (a warning in `warnings` where it needs more than 10 levels).
+std::array<Job, 2> model_contact_jobs(const Job& job, const std::array<Base_mesh, 2>& base, const Pair_analysis& pair,
+                                      const Model_options& o, std::vector<std::string>& warnings) {
   std::array<Job, 2> mj{job, job};
   if (job.model.contact_level > 0 && job.model.contact_radius > 0) {
     Area_spec a;
@@ -280,64 +289,97 @@ Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_
     a.radius = job.model.contact_radius;
     a.level = job.model.contact_level;
     for (Job& j : mj) j.refinement.areas.push_back(a);
-  } else if (o.refine && o.method == "proposed") {
-    for (const Contact_refinement& cr : contact_refinement(job, base, pair, o)) {
-      for (int g = 0; g < 2; ++g) {
-        if (cr.level[g] <= 0) continue;
-        Area_spec a;
-        a.name = "model_contact_t" + std::to_string(cr.tooth1) + "_" + std::to_string(cr.tooth2);
-        a.base = Area_spec::Base::point;
-        a.centre = cr.local[g];
-        a.radius = cr.radius;
-        a.level = cr.level[g];
-        mj[g].refinement.areas.push_back(a);
-      }
-      if (cr.capped)
-        pair_out.warnings.push_back("the contact of teeth " + std::to_string(cr.tooth1) + "/" + std::to_string(cr.tooth2) +
-                                    " needs more than 10 levels for " + std::to_string(o.contact_elements) +
-                                    " elements across it; refined by 10 (a finer [mesh] nseg resolves it)");
+    return mj;
+  }
+  if (!o.refine || o.method != "proposed") return mj;
+  for (const Contact_refinement& cr : contact_refinement(job, base, pair, o)) {
+    for (int g = 0; g < 2; ++g) {
+      if (cr.level[g] <= 0) continue;
+      Area_spec a;
+      a.name = "model_contact_t" + std::to_string(cr.tooth1) + "_" + std::to_string(cr.tooth2);
+      a.base = Area_spec::Base::point;
+      a.centre = cr.local[g];
+      a.radius = cr.radius;
+      a.level = cr.level[g];
+      mj[g].refinement.areas.push_back(a);
+    }
+    if (cr.capped)
+      warnings.push_back("the contact of teeth " + std::to_string(cr.tooth1) + "/" + std::to_string(cr.tooth2) +
+                         " needs more than 10 levels for " + std::to_string(o.contact_elements) +
+                         " elements across it; refined by 10 (a finer [mesh] nseg resolves it)");
+  }
+  return mj;
+}
+
+// One gear of the model from its run: the shape floor of `gearquad mesh` (with the stage that
+// broke it), the model's contact areas kept, the mesh (or an Argyris mesh of about as many elements).
+Pair_gear model_gear(Mesh_run& run, int gear, const Model_options& o, std::vector<Refinement_area>& contact_areas) {
+  if (o.method == "proposed") {
+    const Shape_floor shape = check_shape_floor(run.mesh());
+    if (shape.below) {
+      const bool base_ok = run.refined && check_shape_floor(run.base.mesh).below == 0;
+      throw Error("gear " + std::to_string(gear) + " of the model: " + shape.problem + "; " +
+                  (base_ok ? "the base mesh is above the floor and the refinement or smoothing made it "
+                             "(a smaller [model] contact_elements, or --no-smooth, may mesh it)"
+                           : "the base mesh's counts make it: try another mesh.nseg, leave out mesh.counts_per_nseg, or give mesh.divisions"));
     }
   }
-  std::array<Pair_gear, 2> gears;
-  std::array<std::vector<Refinement_area>, 2> contact_areas;
-  // Gear 2 beside gear 1; its errors and reports come after gear 1's, as one after the other.
-  std::array<Mesh_run, 2> runs;
-  detail::Side_work gear2(progress, [&](const Stage_progress& p) {
-    runs[1] = run_mesh(mj[1], teeth[1], std::move(base[1]), contact, with_progress(bare[1], p));
-  });
-  runs[0] = run_mesh(mj[0], teeth[0], std::move(base[0]), contact, ro[0]);
-  for (int g = 0; g < 2; ++g) {
-    if (g == 1) gear2.join();
-    Mesh_run& run = runs[g];
-    // The shape floor of `gearquad mesh`, with the stage that broke it.
-    if (o.method == "proposed") {
-      const Shape_floor shape = check_shape_floor(run.mesh());
-      if (shape.below) {
-        const bool base_ok = run.refined && check_shape_floor(run.base.mesh).below == 0;
-        throw Error("gear " + std::to_string(g + 1) + " of the model: " + shape.problem + "; " +
-                    (base_ok ? "the base mesh is above the floor and the refinement or smoothing made it "
-                               "(a smaller [model] contact_elements, or --no-smooth, may mesh it)"
-                             : "the base mesh's counts make it: try another mesh.nseg, leave out mesh.counts_per_nseg, or give mesh.divisions"));
-      }
-    }
-    for (const Refinement_area& a : run.areas)
-      if (a.name.rfind("model_contact", 0) == 0) contact_areas[g].push_back(a);
-    gears[g].section = run.base.section;
-    if (o.method == "argyris") {
-      Argyris_options ao;
-      ao.elements_per_tooth = std::max<std::size_t>(8, run.mesh().number_of_faces() / run.base.section.size());
-      gears[g].mesh = argyris_mesh(run.base.section, ao);
-    } else {
-      gears[g].mesh = std::move(run.mesh());
-    }
+  for (const Refinement_area& a : run.areas)
+    if (a.name.rfind("model_contact", 0) == 0) contact_areas.push_back(a);
+  Pair_gear pg;
+  pg.section = run.base.section;
+  if (o.method == "argyris") {
+    Argyris_options ao;
+    ao.elements_per_tooth = std::max<std::size_t>(8, run.mesh().number_of_faces() / run.base.section.size());
+    pg.mesh = argyris_mesh(run.base.section, ao);
+  } else {
+    pg.mesh = std::move(run.mesh());
   }
+  return pg;
+}
+
+Pair_data job_pair_data(const Job& job) {
   Pair_data data;
   data.centre_distance = job.centre_distance;
   data.torque = job.torque * 1000.0;
   data.youngs_modulus = job.youngs_modulus;
   data.poisson_ratio = job.poisson_ratio;
   data.facewidth = job.gears[0].facewidth;
-  Fe_model m = make_pair_model(std::move(gears[0]), std::move(gears[1]), *contact, data, o);
+  data.open_contacts_included = true; // add_open_contacts
+  return data;
+}
+
+} // namespace
+
+Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_progress& progress) {
+  // A left-driving job is modelled as its mirror image driven clockwise (job.h); idempotent.
+  const Job job = driving_frame_job(job_in);
+  check_pair_job(job, o);
+  const std::array<Tooth, 2> teeth{make_tooth(job, 1), make_tooth(job, 2)};
+  // Both base meshes once: the contact refinement measures them, run_mesh goes on from them.
+  // They do not depend on the pair analysis: made beside it (detail/side_work.h).
+  std::array<Base_mesh, 2> base;
+  detail::Side_work bases(progress, [&](const Stage_progress& p) {
+    for (int g = 0; g < 2; ++g) base[g] = run_base_mesh(job, teeth[g], gear_run_options(g + 1, o, p));
+  });
+  Model_position pos = analyse_model_position(job, teeth, progress);
+  bases.join();
+  add_open_contacts(pos, base, job.centre_distance, o);
+  Pair_analysis pair_out = pos.pair;
+  const std::array<Job, 2> mj = model_contact_jobs(job, base, pos.pair, o, pair_out.warnings);
+  // Gear 2 beside gear 1; its errors and reports come after gear 1's, as one after the other.
+  const std::optional<Contact_result> contact = pos.contact;
+  std::array<Mesh_run, 2> runs;
+  detail::Side_work gear2(progress, [&](const Stage_progress& p) {
+    runs[1] = run_mesh(mj[1], teeth[1], std::move(base[1]), contact, gear_run_options(2, o, p));
+  });
+  runs[0] = run_mesh(mj[0], teeth[0], std::move(base[0]), contact, gear_run_options(1, o, progress));
+  std::array<Pair_gear, 2> gears;
+  std::array<std::vector<Refinement_area>, 2> contact_areas;
+  gears[0] = model_gear(runs[0], 1, o, contact_areas[0]);
+  gear2.join();
+  gears[1] = model_gear(runs[1], 2, o, contact_areas[1]);
+  Fe_model m = make_pair_model(std::move(gears[0]), std::move(gears[1]), *contact, job_pair_data(job), o);
   m.pair = pair_out;
   m.contact_areas = std::move(contact_areas);
   return m;

@@ -115,3 +115,37 @@ TEST_CASE("contact rule: an open pair touching at a tip corner is refined like t
   }
   CHECK(m.body[1].mesh.number_of_faces() < 3 * m.body[0].mesh.number_of_faces());
 }
+
+TEST_CASE("contact rule: the open flank pairs the Job overload found are not searched for again", "[contact_rule]") {
+  // make_pair_model(Job) finds the open pairs once (for their refinement) and tells the mesh
+  // overload so (Pair_data::open_contacts_included); without the flag that overload looks for them.
+  Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/pairs/asymmetric_35_20_cycle.toml");
+  job.refinement.at_pitch_point = false;
+  job.refinement.rotation_deg = 6.219350884;
+  Model_options o;
+  o.refine = false;
+  o.smooth = false;
+  o.open_contact_gap = 0.03;
+  const Fe_model full = make_pair_model(job, o);
+  REQUIRE(full.contact.contacts.size() == 2); // one touching, one open pair
+  const Job frame = driving_frame_job(job);
+  const Contact_result touching = *job_contact(frame);
+  REQUIRE(touching.contacts.size() == 1);
+  Pair_data data;
+  data.centre_distance = frame.centre_distance;
+  data.torque = frame.torque * 1000.0;
+  data.youngs_modulus = frame.youngs_modulus;
+  data.poisson_ratio = frame.poisson_ratio;
+  data.facewidth = frame.gears[0].facewidth;
+  auto gear = [&](int g) {
+    Run_options ro;
+    ro.gear = g;
+    ro.refine = false;
+    ro.smooth = false;
+    Mesh_run run = run_mesh(frame, ro);
+    return Pair_gear{run.base.section, std::move(run.mesh())};
+  };
+  CHECK(make_pair_model(gear(1), gear(2), touching, data, o).contact.contacts.size() == 2);
+  data.open_contacts_included = true;
+  CHECK(make_pair_model(gear(1), gear(2), touching, data, o).contact.contacts.size() == 1);
+}

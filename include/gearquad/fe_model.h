@@ -73,6 +73,9 @@ struct Pair_data {
   double torque = 0;               ///< N mm on gear 1
   double youngs_modulus = 0, poisson_ratio = 0;
   double facewidth = 0;            ///< mm
+  /// The contact analysis given to make_pair_model holds the open flank pairs already
+  /// (open_flank_contacts, as the Job overload finds them): not searched for again.
+  bool open_contacts_included = false;
 };
 
 /// One gear in the pair's frame.
