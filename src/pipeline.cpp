@@ -47,6 +47,14 @@ double flank_node_spacing(const Mesh& mesh, int tooth, double t) {
 
 namespace {
 
+// The automatic circle's radius in Hertz half-widths at the whole load T / lever1 on the pair:
+// no share of it is wider than that b (b grows as the square root of the load), so the widest
+// possible contact lies inside the circle, and so does the depth of the shear maximum under it
+// (0.78 b); the other half b keeps the transition to the coarser levels, which lies outside the
+// circle, away from the contact edge. (3 b before: three times the elements for the same
+// pressures, README "Contact resolved automatically".)
+constexpr double contact_radius_factor = 1.5;
+
 // Whether gear 2's flank spacing at `level` is more than sqrt(2) times gear 1's, i.e. a finer
 // gear 2 level is nearer gear 1's spacing in ratio (compared squared).
 bool master_too_coarse(const std::array<double, 2>& base_size, const std::array<int, 2>& level) {
@@ -57,10 +65,10 @@ bool master_too_coarse(const std::array<double, 2>& base_size, const std::array<
 
 // The automatic contact refinement at one contact (Model_options::contact_elements): Hertz's
 // half-width from the torque's normal load T / lever1 shared equally by the pairs in contact
-// (for the element size) and from the whole load (for the radius, 3 b), target flank element
-// size h = contact_element_size (2 b / contact_elements, smaller on tightly curved flanks),
-// and per gear the level ceil(log2(h_base / h)) from the base mesh's flank spacing h_base at
-// the contact (at most 10).
+// (for the element size) and from the whole load (for the radius, contact_radius_factor b),
+// target flank element size h = contact_element_size (2 b / contact_elements, smaller on
+// tightly curved flanks), and per gear the level ceil(log2(h_base / h)) from the base mesh's
+// flank spacing h_base at the contact (at most 10).
 struct Contact_refinement {
   int tooth1 = 0, tooth2 = 0;
   std::array<Vec2, 2> local;          // the contact point in each gear's frame
@@ -94,7 +102,7 @@ std::vector<Contact_refinement> contact_refinement(const Job& job, const std::ar
     }
     cr.target_size = contact_element_size(cr.half_width_shared, pc.curvature1, pc.curvature2, o.contact_elements);
     cr.radius = job.model.contact_radius > 0 ? job.model.contact_radius
-                                              : std::max(3.0 * cr.half_width_whole, 4.0 * cr.target_size);
+                                              : std::max(contact_radius_factor * cr.half_width_whole, 4.0 * cr.target_size);
     for (int g = 0; g < 2; ++g) {
       const int tooth = g == 0 ? cr.tooth1 : cr.tooth2;
       cr.base_size[g] = flank_node_spacing(base[g].mesh, tooth, g == 0 ? pc.point.t1 : pc.point.t2);

@@ -116,6 +116,64 @@ TEST_CASE("contact rule: an open pair touching at a tip corner is refined like t
   CHECK(m.body[1].mesh.number_of_faces() < 3 * m.body[0].mesh.number_of_faces());
 }
 
+namespace {
+
+// The parameter on the right profile at chord distance `d` from parameter t, towards the
+// profile's end (+1) or start (-1); clamped to the flank's ends.
+double along_flank(const Tooth& tooth, double t, double d, int sense) {
+  const Curve& c = tooth.curve(Boundary_curve::right_profile);
+  const double t_end = sense > 0 ? 1.0 : 0.0;
+  const Vec2 p0 = c.point(t);
+  if (norm(c.point(t_end) - p0) <= d) return t_end;
+  double lo = t, hi = t_end; // distance grows from lo to hi
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (norm(c.point(mid) - p0) < d ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+} // namespace
+
+TEST_CASE("contact rule: the automatic circle holds the widest possible contact in elements of the target size, with half a width to spare and no more", "[contact_rule]") {
+  // The radius is 1.5 b at the whole load T / lever1 on the pair (no share of the load is wider);
+  // 3 b before, which made the cycloidal pair 107,228 / 91,036 elements. Mesh level: on both
+  // flanks the spacing at +-b (whole load) from the contact point is the target's.
+  const Elastic_material mat{210000.0, 0.3};
+  for (const char* name : {"/pairs/testrig_shifted.toml", "/pairs/small_pinion_z8.toml", "/pairs/large_module.toml",
+                           "/pairs/cycloidal.toml", "/pairs/high_contact_ratio.toml"}) {
+    INFO(name);
+    const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + name);
+    Model_options o;
+    const Fe_model m = make_pair_model(job, o);
+    REQUIRE(m.pair);
+    const std::size_t n = m.pair->contacts.size();
+    for (int g = 0; g < 2; ++g) REQUIRE(m.contact_areas[g].size() == n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Pair_contact& pc = m.pair->contacts[i];
+      const Contact_point& c = pc.point;
+      INFO("contact " << c.tooth1 << "/" << c.tooth2);
+      const double w = job.torque * 1000.0 / pc.lever1 / job.gears[0].facewidth;
+      const double e_star = contact_modulus(mat, mat);
+      const double b_whole = hertz_line_contact(w, pc.curvature1, pc.curvature2, e_star).half_width;
+      const double b_shared = hertz_line_contact(w / n, pc.curvature1, pc.curvature2, e_star).half_width;
+      const double target = contact_element_size(b_shared, pc.curvature1, pc.curvature2, o.contact_elements);
+      for (int g = 0; g < 2; ++g) {
+        const double r = m.contact_areas[g][i].radius;
+        CHECK(r >= 1.5 * b_whole * (1 - 1e-9));
+        CHECK(r <= std::max(1.5 * b_whole, 4 * target) * (1 + 1e-9));
+        const Tooth& tooth = m.body[g].section.tooth;
+        const int k = g == 0 ? c.tooth1 : c.tooth2;
+        const double t = g == 0 ? c.t1 : c.t2;
+        for (int sense : {-1, 1}) {
+          const double te = along_flank(tooth, t, b_whole, sense);
+          CHECK(flank_node_spacing(m.body[g].mesh, k, te) <= target * 1.05);
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("contact rule: the open flank pairs the Job overload found are not searched for again", "[contact_rule]") {
   // make_pair_model(Job) finds the open pairs once (for their refinement) and tells the mesh
   // overload so (Pair_data::open_contacts_included); without the flag that overload looks for them.
