@@ -319,6 +319,9 @@ Json verify_json(const Fe_results& a, const Fe_results& b, bool quiet) {
   Json changes = Json::array();
   Json flagged = Json::array();
   double worst = 0;
+  // The tooth-root figure a strength check reads: the loaded fillets' maximum principal stress.
+  Json root = nullptr;
+  double worst_root = -1;
   for (const auto& [name, x] : fa) {
     const auto it = std::find_if(fb.begin(), fb.end(), [&](const auto& p) { return p.first == name; });
     if (it == fb.end()) continue;
@@ -327,12 +330,17 @@ Json verify_json(const Fe_results& a, const Fe_results& b, bool quiet) {
     changes.push_back({{"figure", name}, {"default", x}, {"finer", it->second}, {"change", change}, {"above_1_percent", above}});
     if (above) flagged.push_back(name);
     worst = std::max(worst, std::abs(change));
+    if (name.find(" right max_principal_MPa") != std::string::npos && std::abs(change) > worst_root) {
+      worst_root = std::abs(change);
+      root = {{"figure", name}, {"change", change}};
+    }
     if (!quiet)
       std::fprintf(stderr, "gearquad: solve: verify: %-44s %12.6g -> %12.6g  %+7.2f %%%s\n", name.c_str(), x, it->second,
                    100 * change, above ? "  ABOVE 1 %" : "");
   }
   return {{"refinement", "one more level at every contact and fillet area"}, {"finer_results", "verify/results.json"},
-          {"largest_change", worst}, {"converged_within_1_percent", flagged.empty()}, {"flagged", flagged}, {"changes", changes}};
+          {"largest_change", worst}, {"loaded_fillet_max_principal_largest_change", root},
+          {"converged_within_1_percent", flagged.empty()}, {"flagged", flagged}, {"changes", changes}};
 }
 
 } // namespace
