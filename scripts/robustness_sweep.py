@@ -57,10 +57,13 @@ MARGIN = 0.01
 # Designs
 
 
-def draw_design(seed, i):
+def draw_design(seed, i, small_pinion=False):
     """One random pair: both gears cut by racks of the same module and pressure angles (so that
-    their base pitches match), centre distance at zero backlash from the shifts."""
-    r = random.Random(f"{seed}:{i}")
+    their base pitches match), centre distance at zero backlash from the shifts. small_pinion
+    (--small-pinions): one gear of the pair is a strongly undercut small pinion, z 6-10 with a
+    shift of -0.6..0, at least half of them with asymmetric pressure angles (the patch layout's hard cases);
+    the rest of the design is drawn as usual, so design i differs from the plain sweep's."""
+    r = random.Random(f"{seed}:{i}" + (":small" if small_pinion else ""))
     m = round(math.exp(r.uniform(math.log(0.5), math.log(10.0))), 3)
     if r.random() < 0.3:
         al, ar = round(r.uniform(12, 35), 2), round(r.uniform(12, 35), 2)
@@ -83,6 +86,13 @@ def draw_design(seed, i):
             "hf": rack["dedendum"], "x": round(r.uniform(-0.6, 1.0), 3),
             "thinning": 0.0 if r.random() < 0.5 else round(r.uniform(0.0, 0.04) * m, 4),
         })
+    if small_pinion:
+        P = gears[r.randrange(2)]
+        P["z"], P["x"] = r.randint(6, 10), round(r.uniform(-0.6, 0.0), 3)
+        if r.random() < 0.5:
+            a = [round(r.uniform(12, 35), 2), round(r.uniform(12, 35), 2)]
+            for G in gears:
+                G["alpha"] = list(a)
     teeth_choice = r.random()
     nseg = r.randint(1, 6)
     d = {
@@ -95,6 +105,8 @@ def draw_design(seed, i):
         "slide": r.random() < 0.3,
         "model": r.random() < 0.12,
     }
+    if small_pinion:
+        d["small_pinion"] = True
     d["centre_distance"] = zero_backlash_centre_distance(gears[0], gears[1])
     return d
 
@@ -232,7 +244,10 @@ def trochoid_neck(G, f):
 
 
 def pinched(G):
-    return trochoid_neck(G, 0) + trochoid_neck(G, 1) < PINCH * G["m"]
+    """A neck below PINCH, or a fillet reaching the tooth axis (gearquad refuses a half-width <= 0:
+    its inner curves lie on the axis); within MARGIN of the axis either outcome is legitimate."""
+    left, right = trochoid_neck(G, 0), trochoid_neck(G, 1)
+    return left + right < PINCH * G["m"] or min(left, right) < MARGIN * G["m"]
 
 
 def gear_limits(G):
@@ -692,7 +707,8 @@ def save_defect(args, d, res):
 
 
 def reproducer_header(d, res, expect):
-    return (f"# robustness reproducer: scripts/robustness_sweep.py --seed {d['seed']} --only {d['index']}\n"
+    small = " --small-pinions" if d.get("small_pinion") else ""
+    return (f"# robustness reproducer: scripts/robustness_sweep.py --seed {d['seed']} --only {d['index']}{small}\n"
             f"# run: {' '.join(res['cli'])}\n# expect: {expect}\n# found: {res['kind']}: {res.get('note', '')[:300]}\n"
             f"# design: {json.dumps(d, sort_keys=True)}\n\n")
 
@@ -757,6 +773,7 @@ def main():
     ap.add_argument("--replay", help="run the saved reproducers in this folder and check their expected outcomes")
     ap.add_argument("--check", action="store_true", help="exit 1 when a defect is found")
     ap.add_argument("--allow", default="", help="defect kinds that do not fail --check (comma-separated)")
+    ap.add_argument("--small-pinions", action="store_true", help="one gear of each pair z 6-10, shift -0.6..0, at least half asymmetric")
     ap.add_argument("--table", help="write the summary table (markdown) here")
     args = ap.parse_args()
     if not (1 <= args.jobs <= 64):
@@ -767,13 +784,13 @@ def main():
         sys.exit(replay(args))
     if args.only is not None:
         args.keep = True
-        d = draw_design(args.seed, args.only)
+        d = draw_design(args.seed, args.only, args.small_pinions)
         print(json.dumps(d, indent=1))
         for g, cmd in runs_of(d):
             print(json.dumps(one(args, d, g, cmd)))
         return
     t0 = time.time()
-    designs = [draw_design(args.seed, i) for i in range(args.first, args.first + args.designs)]
+    designs = [draw_design(args.seed, i, args.small_pinions) for i in range(args.first, args.first + args.designs)]
     tasks = [(d, g, c) for d in designs for g, c in runs_of(d)]
     results = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as ex:

@@ -1,4 +1,5 @@
 #include "gearquad/decomposition.h"
+#include "gearquad/base_mesh.h"
 #include "gearquad/error.h"
 #include "detail/cgal_compat.h"
 #include "detail/exact.h"
@@ -49,6 +50,50 @@ Vec2 meet_axis(const Vec2& p, const Vec2& u, const char* what) {
   throw Error(std::string("the normal at ") + what + " is parallel to the tooth axis Y_L: the decomposition needs it to cross the axis");
 }
 
+// Unit tangent of c at t, least-squares fitted (x and y quadratic in the arc length) to 65 points
+// of the window [t0, t1] of c around t: the tangent of a tooth from points, where the spline's
+// own tangent follows the last point spacing and 2 um of noise on points 50 um apart turned the
+// normal at P3 by 0.04 rad, moved Q10 by up to 74 um and changed the counts by 20 %.
+Vec2 fitted_tangent(const Curve& c, double t, double t0, double t1) {
+  const int m = 64;
+  const double L = c.length();
+  const Vec2 o = c.point(t);
+  double S[5] = {0, 0, 0, 0, 0}, X[3] = {0, 0, 0}, Y[3] = {0, 0, 0};
+  for (int k = 0; k <= m; ++k) {
+    const double tk = t0 + (t1 - t0) * k / m, u = (tk - t) * L;
+    const Vec2 p = c.point(tk) - o;
+    double uk = 1;
+    for (int e = 0; e < 5; ++e, uk *= u) S[e] += uk;
+    X[0] += p.x; X[1] += p.x * u; X[2] += p.x * u * u;
+    Y[0] += p.y; Y[1] += p.y * u; Y[2] += p.y * u * u;
+  }
+  // Normal equations of p = c0 + c1 u + c2 u^2; the tangent is (c1x, c1y), by Cramer's rule (the
+  // common factor 1 / det A, positive for a Gram matrix, drops out in the normalization).
+  const double A[3][3] = {{S[0], S[1], S[2]}, {S[1], S[2], S[3]}, {S[2], S[3], S[4]}};
+  auto det3 = [](const double M[3][3]) {
+    return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+           M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+  };
+  auto slope = [&](const double* b) {
+    double M[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) M[i][j] = j == 1 ? b[i] : A[i][j];
+    return det3(M);
+  };
+  const Vec2 tan{slope(X), slope(Y)};
+  const double n = norm(tan);
+  return n > 0 && dot(tan, c.tangent(t)) > 0 ? tan / n : c.tangent(t);
+}
+
+// The left normal used for the auxiliary points: the curve's own on analytic teeth (the paper's
+// steps, bit for bit), the fitted one on teeth from points, over a fifth of the curve.
+Vec2 construction_normal(const Tooth& tooth, const Curve& c, double t) {
+  if (!tooth.from_points) return c.left_normal(t);
+  const double w = 0.2;
+  const double t0 = std::max(0.0, std::min(t - 0.5 * w, 1.0 - w)), t1 = std::min(1.0, t0 + w);
+  return perp_left(fitted_tangent(c, t, t0, t1));
+}
+
 // The smallest of side * x along c (side -1: the left fillet's distance from the axis Y_L): the
 // samples bracket each local minimum, bisection on the sign of the tangent's x (the derivative)
 // then finds it to rounding, so a neck between two samples is not missed by a sample's spacing.
@@ -86,6 +131,16 @@ double neck_limit(const Tooth& t) { return t.module > 0 ? 0.15 * t.module : (t.t
 void refuse_pinched(const Tooth& t) {
   const auto [left, right] = neck_half_widths(t);
   const double limit = neck_limit(t);
+  if (!(left > 0 && right > 0)) {
+    // An asymmetric neck off the axis: Y_L, on which c15-c17 and Q10, Q13, Q16 lie, leaves the
+    // tooth there, whatever its width (seed 21's z 6 with 14/27 deg: -0.021 + 0.184 m).
+    char b[320];
+    std::snprintf(b, sizeof b, "the %s fillet passes %.4g mm beyond the tooth axis Y_L (smallest half-widths %.4g + %.4g mm)",
+                  left <= 0 ? "left" : "right", -std::min(left, right), left, right);
+    throw Error("decomposition: the tooth is pinched off its axis: " + std::string(b) +
+                "; the decomposition's inner curves run along that axis, so it cannot mesh this tooth: raise the profile "
+                "shift or the number of teeth, or lower the fillet radius");
+  }
   if (left + right >= limit) return;
   char b[320];
   std::snprintf(b, sizeof b,
@@ -97,17 +152,11 @@ void refuse_pinched(const Tooth& t) {
               "the number of teeth, or lower the fillet radius");
 }
 
-} // namespace
-
-const std::array<Patch, 8>& patches() { return patch_table; }
-
-std::string point_name(int id) {
-  return (id <= 8 ? "P" : "Q") + std::to_string(id);
-}
-
-Decomposition decompose_tooth(const Tooth& t) {
-  refuse_pinched(t);
+// Steps i-vii of §2.1 with Q11, Q12 at the fillet parameters s11, s12 (the paper: 0.5, 0.5).
+Decomposition place_points(const Tooth& t, double s11, double s12) {
   Decomposition d;
+  d.q11_parameter = s11;
+  d.q12_parameter = s12;
   auto& X = d.points;
   for (int i = 1; i <= 8; ++i) X[i] = t.P[i];
   const Curve& LF = t.curve(BC::left_fillet);
@@ -115,16 +164,16 @@ Decomposition decompose_tooth(const Tooth& t) {
   // i. Q9 in the middle of the top land.
   X[9] = t.curve(BC::top_land).point(0.5);
   // ii. Normals at P3 and P4 from the profile curves; their crossings with Y_L; Q10 between.
-  const Vec2 u3 = t.curve(BC::left_profile).left_normal(1.0);
-  const Vec2 u4 = t.curve(BC::right_profile).left_normal(1.0);
+  const Vec2 u3 = construction_normal(t, t.curve(BC::left_profile), 1.0);
+  const Vec2 u4 = construction_normal(t, t.curve(BC::right_profile), 1.0);
   d.P3p = meet_axis(X[3], u3, "P3");
   d.P4p = meet_axis(X[4], u4, "P4");
   X[10] = (d.P3p + d.P4p) * 0.5;
   // iii-iv. Q11, Q12 in the middle of the fillets; their normals meet Y_L at Q11', Q12'.
-  X[11] = LF.point(0.5);
-  X[12] = RF.point(0.5);
-  d.Q11p = meet_axis(X[11], LF.left_normal(0.5), "Q11");
-  d.Q12p = meet_axis(X[12], RF.left_normal(0.5), "Q12");
+  X[11] = LF.point(s11);
+  X[12] = RF.point(s12);
+  d.Q11p = meet_axis(X[11], construction_normal(t, LF, s11), "Q11");
+  d.Q12p = meet_axis(X[12], construction_normal(t, RF, s12), "Q12");
   X[13] = (d.Q11p + d.Q12p) * 0.5;
   // v-vi. d_A and Q14, Q15 on the rim sides.
   d.d_A = 0.5 * (norm(X[3] - X[10]) + norm(X[4] - X[10]));
@@ -154,14 +203,14 @@ Decomposition decompose_tooth(const Tooth& t) {
     d.on_boundary[c] = {static_cast<int>(bc), t0, t1};
     d.curves[c] = t.curve(bc).sub(t0, t1);
   };
-  on(1, BC::left_fillet, 0.5, 1.0);
-  on(2, BC::left_fillet, 0.0, 0.5);
+  on(1, BC::left_fillet, s11, 1.0);
+  on(2, BC::left_fillet, 0.0, s11);
   on(3, BC::left_profile, 0.0, 1.0);
   on(4, BC::top_land, 0.0, 0.5);
   on(5, BC::top_land, 0.5, 1.0);
   on(6, BC::right_profile, 0.0, 1.0);
-  on(7, BC::right_fillet, 0.0, 0.5);
-  on(8, BC::right_fillet, 0.5, 1.0);
+  on(7, BC::right_fillet, 0.0, s12);
+  on(8, BC::right_fillet, s12, 1.0);
   on(9, BC::left_rim_side, 0.0, tl);
   on(10, BC::right_rim_side, 0.0, tr);
   on(11, BC::left_rim_side, tl, 1.0);
@@ -175,8 +224,12 @@ Decomposition decompose_tooth(const Tooth& t) {
                             " and " + point_name(curve_ends[c][1]) + ": the decomposition degenerates");
     d.curves[c] = Curve::line(a, b);
   }
+  return d;
+}
 
-  // Checks. Sampled curves with their ends replaced by the exact shared points.
+// The checks: sampled curves with their ends replaced by the exact shared points.
+void check_patches(const Decomposition& d) {
+  const auto& X = d.points;
   const int ns = 48;
   std::array<std::vector<Vec2>, 24> poly;
   for (int c = 1; c <= 23; ++c) {
@@ -229,6 +282,77 @@ Decomposition decompose_tooth(const Tooth& t) {
     if (CGAL::orientation_2(loop.begin(), loop.end(), K()) != CGAL::COUNTERCLOCKWISE)
       throw Error(std::string("decomposition: patch ") + p.name + " is inverted (its corners run clockwise)");
   }
+}
+
+
+} // namespace
+
+const std::array<Patch, 8>& patches() { return patch_table; }
+
+std::string point_name(int id) {
+  return (id <= 8 ? "P" : "Q") + std::to_string(id);
+}
+
+double patch_map_quality(const Decomposition& d, int n) {
+  double q = 1.0;
+  std::vector<Vec2> g(static_cast<std::size_t>(n + 1) * (n + 1));
+  auto sj = [](const Vec2& a, const Vec2& b, const Vec2& c) {
+    const Vec2 u = b - a, v = c - a;
+    const double l = norm(u) * norm(v);
+    return l > 0 ? (u.x * v.y - u.y * v.x) / l : -1.0;
+  };
+  for (int pi = 0; pi < 8; ++pi) {
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) g[j * (n + 1) + i] = patch_point(d, pi, static_cast<double>(i) / n, static_cast<double>(j) / n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Vec2 &a = g[j * (n + 1) + i], &b = g[j * (n + 1) + i + 1], &c = g[(j + 1) * (n + 1) + i + 1],
+                   &e = g[(j + 1) * (n + 1) + i];
+        q = std::min({q, sj(a, b, e), sj(b, c, a), sj(c, e, b), sj(e, a, c)});
+      }
+  }
+  return q;
+}
+
+namespace {
+
+// Below this smallest scaled Jacobian of the patch maps (sampled, patch_map_quality) Q11 and Q12
+// are searched along the fillets. The paper's steps give 0.75 on its tooth; on strongly undercut
+// pinions (z 6-8, x < -0.4) whose fillets leave a neck above the pinch limit, Q11 and Q12 sit at
+// the neck, their normals are horizontal and Q13 falls at the neck's height: the straight c22/c23
+// from there to the rim sides then run along the fillets' flaring lower halves and patches E/F
+// nearly fold (map quality -0.002 .. 0.057 on seed 7's three, folded base meshes).
+constexpr double search_below_quality = 0.15;
+
+// Q11 and Q12 further down the fillets put Q13 below the neck (their normals then point down
+// towards the axis): a search over the fillet parameters, symmetric first, then each side around
+// the best, keeping the placement whose patch maps are best.
+Decomposition search_fillet_points(const Tooth& t, Decomposition d, double q) {
+  auto attempt = [&](double s11, double s12) {
+    try {
+      Decomposition e = place_points(t, s11, s12);
+      const double qe = patch_map_quality(e, 12);
+      if (qe > q) { q = qe; d = std::move(e); }
+    } catch (const Error&) { // a normal parallel to the axis: not a candidate
+    }
+  };
+  for (int k = 2; k <= 18; ++k) attempt(0.05 * k, 0.05 * k);
+  const double b11 = d.q11_parameter, b12 = d.q12_parameter;
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) {
+      const double s11 = b11 + 0.05 * i, s12 = b12 + 0.05 * j;
+      if ((i || j) && s11 > 0.05 && s11 < 0.95 && s12 > 0.05 && s12 < 0.95) attempt(s11, s12);
+    }
+  return d;
+}
+
+} // namespace
+
+Decomposition decompose_tooth(const Tooth& t) {
+  refuse_pinched(t);
+  Decomposition d = place_points(t, 0.5, 0.5);
+  if (const double q = patch_map_quality(d, 12); q < search_below_quality) d = search_fillet_points(t, std::move(d), q);
+  check_patches(d);
   return d;
 }
 

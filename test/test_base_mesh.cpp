@@ -158,3 +158,44 @@ TEST_CASE("base mesh: the paper's example, counts per patch", "[base_mesh]") {
     CHECK(bm.mesh.number_of_vertices() == bm.report.nodes);
   }
 }
+
+// The robustness sweep's seed 7 folds (test/robustness/patch_e_f_*): strongly undercut pinions
+// whose necks (0.17-0.2 m) are above the pinch limit. With Q11 and Q12 in the fillets' middles, at
+// the neck, Q13 fell at the neck's height and c22/c23 ran along the flaring fillets: patch maps of
+// quality -0.002 .. 0.057 and a folded patch E or F. The decomposition now moves Q11, Q12 down the
+// fillets when the maps are below 0.15; every nseg meshes without a fold and above
+// the shape floor.
+TEST_CASE("base mesh: undercut pinions with a neck above the pinch limit mesh at every nseg", "[base_mesh]") {
+  struct Case { double m; int z; std::array<double, 2> alpha, rho; double ha, hf, x, thin; };
+  const Case cases[] = {
+      {2.7, 8, {12.13, 12.13}, {0.418, 0.418}, 0.948, 1.589, -0.434, 0.0394},   // d8181, gear 2
+      {5.444, 7, {26.06, 17.47}, {0.2, 0.2}, 1.327, 1.453, -0.486, 0.2014},     // d6033, gear 2
+      {1.762, 6, {16.13, 27.25}, {0.406, 0.244}, 0.804, 1.294, -0.551, 0.0381}, // d1460, gear 1
+  };
+  for (const Case& c : cases) {
+    Rack_gear_params p;
+    p.module = c.m;
+    p.teeth = c.z;
+    p.flank = {Flank_params{c.alpha[0], c.rho[0]}, Flank_params{c.alpha[1], c.rho[1]}};
+    p.addendum_coef = c.ha;
+    p.dedendum_coef = c.hf;
+    p.profile_shift = c.x;
+    p.thinning = c.thin;
+    const Tooth t = make_rack_tooth(p);
+    const Decomposition d = decompose_tooth(t);
+    INFO("z " << c.z << ", x " << c.x << ": Q11 at " << d.q11_parameter << ", Q12 at " << d.q12_parameter
+              << " of the fillets, patch map quality " << patch_map_quality(d));
+    CHECK(patch_map_quality(d) > 0.1);
+    for (int nseg = 1; nseg <= 6; ++nseg) {
+      Seeding_options o;
+      o.nseg = nseg;
+      INFO("nseg " << nseg);
+      for (int paper_counts = 0; paper_counts < 2; ++paper_counts) {
+        if (paper_counts) o.counts_per_nseg = {2, 2, 6, 1};
+        double sj = -1;
+        CHECK_NOTHROW(sj = min_scaled_jacobian(make_base_mesh(make_section(t, 3), o).mesh));
+        CHECK(sj >= scaled_jacobian_floor);
+      }
+    }
+  }
+}

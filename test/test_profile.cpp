@@ -1,9 +1,12 @@
 #include "test_common.h"
 
+#include "gearquad/decomposition.h"
 #include "gearquad/error.h"
+#include "gearquad/seeds.h"
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <random>
 
 using namespace gearquad;
@@ -247,4 +250,56 @@ TEST_CASE("profile: a crossing is named by the curves that cross, not by the loo
   CHECK(bad.find("left_fillet") != std::string::npos);
   CHECK(bad.find("top_land") == std::string::npos);
   CHECK(check_tooth_simple(make_rack_tooth(gq_test::paper_gear()), 64).empty());
+}
+
+// Issue 11: a measured profile with up to 2 um of noise (m 2-3), or rounded to 4 decimals, gives
+// a base mesh whose element count is within a few percent of the clean profile's. The normals at
+// P3/P4 (Q10) and at Q11/Q12 (Q13) came from the spline's last point spacing: 2 um of noise moved
+// Q10 by up to 74 um and the counts by up to 77 % (cycloidal, nseg 2); the decomposition now fits
+// them over a fifth of the curve (decomposition.cpp, construction_normal).
+TEST_CASE("profile: 2 um of noise or 4 decimals leave the base mesh counts within 5 percent", "[profile]") {
+  const struct { const char* name; int z; } teeth[] = {{"cycloidal", 24}, {"chamfered", 30}, {"tip_relief", 20}, {"asymmetric", 30}};
+  for (const auto& tc : teeth) {
+    const Profile_points clean = read_profile_csv(std::string(GEARQUAD_DATA_DIR) + "/profiles/" + tc.name + ".csv");
+    Profile_tooth_params prm{tc.z, 0.0};
+    const Decomposition d0 = decompose_tooth(make_profile_tooth(clean, prm));
+    for (int variant = 0; variant < 7; ++variant) {
+      // Variants 1-6: each distinct point moved up to 2 um (uniform in a disc; repeated end points
+      // share their noise), tolerance 5 um; variant 0: rounded to 4 decimals, default tolerance.
+      std::mt19937 rng(100 + variant);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      std::map<std::pair<double, double>, Vec2> moved;
+      Profile_points pp = clean;
+      for (auto& c : pp.curves)
+        for (auto& p : c.points) {
+          auto [it, fresh] = moved.try_emplace({p.x, p.y}, p);
+          if (fresh && variant > 0) {
+            const double r = 0.002 * std::sqrt(u(rng)), a = 2 * pi * u(rng);
+            it->second = p + Vec2{r * std::cos(a), r * std::sin(a)};
+          } else if (fresh) {
+            it->second = {std::round(p.x * 1e4) / 1e4, std::round(p.y * 1e4) / 1e4};
+          }
+          p = it->second;
+        }
+      Profile_tooth_params noisy = prm;
+      if (variant > 0) noisy.snap_tolerance = 0.005;
+      const Decomposition d = decompose_tooth(make_profile_tooth(pp, noisy));
+      for (int nseg : {2, 3, 4}) {
+        Seeding_options o;
+        o.nseg = nseg;
+        const Seeds s0 = seed_curves(d0, o, true), s = seed_curves(d, o, true);
+        const double e0 = base_elements_per_tooth(s0), e = base_elements_per_tooth(s);
+        INFO(tc.name << ", variant " << variant << ", nseg " << nseg << ": " << e << " elements per tooth against " << e0
+                     << " (n3 " << s.n(3) << " against " << s0.n(3) << ", n18 " << s.n(18) << " against " << s0.n(18)
+                     << "); Q10 moved " << norm(d.points[10] - d0.points[10]) * 1e3 << " um");
+        // A count rounded from a progression flips where its continuous value is at a half: the
+        // chamfered tooth's IV count at nseg 2 is one (n3 9 or 8, 7 % of its 86 elements; main
+        // flipped it with 4 decimals). Beyond 5 % only one step of IV, with II, III and V unchanged.
+        const bool one_iv_step = std::abs(s.n(3) - s0.n(3)) == 1 && s.n(18) == s0.n(18) && s.n(19) == s0.n(19) &&
+                                 s.n(17) == s0.n(17);
+        CHECK((std::abs(e - e0) <= 0.05 * e0 || one_iv_step));
+        CHECK(norm(d.points[10] - d0.points[10]) < 0.02); // 20 um (up to 74 um before the fit)
+      }
+    }
+  }
 }

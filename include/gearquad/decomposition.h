@@ -50,6 +50,9 @@ struct Decomposition {
   /// True when Q13 from step iv fell outside (Q14/Q15 .. Q10) and was moved back inside (see
   /// decompose_tooth); the paper's steps leave it where it falls.
   bool q13_guarded = false;
+  /// Parameters of Q11 and Q12 on the left and right fillets: 0.5 (the paper's middle) unless
+  /// the patch maps of that placement nearly fold (decompose_tooth).
+  double q11_parameter = 0.5, q12_parameter = 0.5;
 };
 
 /// Steps i-vii of §2.1 (with one guard: Q13 is kept on Y_L between the rim-side points and Q10,
@@ -57,6 +60,10 @@ struct Decomposition {
 /// curve crossing another except at shared ends; exact predicates). Throws Error naming the
 /// failing patch or curve.
 Decomposition decompose_tooth(const Tooth& tooth);
+
+/// The smallest corner scaled Jacobian of the patch maps A-H (base_mesh.h patch_point) on an
+/// n x n grid of each patch: below zero where a map folds, whatever the seeds.
+double patch_map_quality(const Decomposition& d, int n = 16);
 
 /// Name of point id 1..16 ("P1".."P8", "Q9".."Q16").
 std::string point_name(int id);
