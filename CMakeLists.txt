@@ -90,6 +90,10 @@ target_link_libraries(gearquad PUBLIC CGAL::CGAL PRIVATE $<BUILD_INTERFACE:toml1
 target_compile_options(gearquad PRIVATE -Wall -Wextra)
 set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS GEARQUAD_VERSION="${PROJECT_VERSION}")
 set_target_properties(gearquad PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# A sanitized library needs the sanitizer runtimes in whatever links it, the installed consumers too.
+if(GEARQUAD_SANITIZE)
+  target_link_options(gearquad INTERFACE -fsanitize=address,undefined)
+endif()
 # zlib: compressed .vtu (--compress); without it gearquad builds and says so when asked.
 find_package(ZLIB QUIET)
 if(ZLIB_FOUND)
