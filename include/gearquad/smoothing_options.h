@@ -17,9 +17,11 @@ struct Smoothing_options {
   /// Default slide: boundary nodes pinned at their places keep the worst elements of the paper's
   /// example (f_O 9.3 fixed, 5.1 sliding). The paper (section 4) moves inner nodes only: fixed.
   Boundary_motion boundary = Boundary_motion::slide;
-  /// The node's objective: the mean of f_O^power over its elements. 1 is the paper's average,
-  /// which lets one bad corner survive beside good ones; 2 (the default) weighs the worst
-  /// element more (README, "Mesh quality"); higher powers raise the average again.
+  /// The node's objective, over its elements: 1 is the paper's average f_O, which lets one bad
+  /// corner survive beside good ones; from 2 (the default) the mean of each element's f_O^power
+  /// plus its four corner values^power, which weighs the worst element more and stays smooth
+  /// where two corners tie (f_O is their largest); higher powers raise the average again
+  /// (README, "Mesh quality" and Method notes, "Smoothing objective").
   int power = 2;
   /// Vertices (by Vertex_index::idx()) that must not move, beside the fixed boundary; empty: none.
   std::function<bool(std::size_t vertex)> is_constrained;
