@@ -158,21 +158,25 @@ double min_scaled_jacobian(const Mesh& m) {
   return best;
 }
 
+Quad_shape quad_shape(const std::array<Vec2, 4>& q) {
+  double sj = 1e300, shortest = 1e300, longest = 0;
+  for (int c = 0; c < 4; ++c) {
+    const Vec2 a = q[(c + 1) % 4] - q[c], b = q[(c + 3) % 4] - q[c];
+    sj = std::min(sj, cross(a, b) / (norm(a) * norm(b)));
+    shortest = std::min(shortest, norm(a));
+    longest = std::max(longest, norm(a));
+  }
+  if (!(sj >= 0)) sj = 0; // zero-length edges: no angle
+  return {sj, longest > 0 ? shortest / longest : 0.0};
+}
+
 Shape_floor check_shape_floor(const Mesh& m, double min_sj, double min_ratio) {
   Shape_floor r;
   double worst_badness = 0; // how far below a floor, as a fraction of it
   for (Face_index f : m.faces()) {
     if (m.degree(f) != 4) continue; // check_mesh reports those
     const std::array<Vec2, 4> q = quad_points(m, f);
-    double sj = 1e300, shortest = 1e300, longest = 0;
-    for (int c = 0; c < 4; ++c) {
-      const Vec2 a = q[(c + 1) % 4] - q[c], b = q[(c + 3) % 4] - q[c];
-      sj = std::min(sj, cross(a, b) / (norm(a) * norm(b)));
-      shortest = std::min(shortest, norm(a));
-      longest = std::max(longest, norm(a));
-    }
-    const double ratio = longest > 0 ? shortest / longest : 0.0;
-    if (!(sj >= 0)) sj = 0; // zero-length edges: no angle
+    const auto [sj, ratio] = quad_shape(q);
     r.scaled_jacobian = std::min(r.scaled_jacobian, sj);
     r.edge_ratio = std::min(r.edge_ratio, ratio);
     if (sj >= min_sj && ratio >= min_ratio) continue;

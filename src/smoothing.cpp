@@ -131,19 +131,7 @@ struct Node_faces {
   }
   // The smallest scaled Jacobian and the edge ratio of face F with the node at x, as
   // check_shape_floor computes them.
-  static void shape(const Face& F, const Vec2& x, double& sj, double& ratio) {
-    const Vec2 p[4] = {x, F.P1, F.P2, F.P3};
-    sj = 1e300;
-    double shortest = 1e300, longest = 0;
-    for (int c = 0; c < 4; ++c) {
-      const Vec2 a = p[(c + 1) % 4] - p[c], b = p[(c + 3) % 4] - p[c];
-      sj = std::min(sj, cross(a, b) / (norm(a) * norm(b)));
-      shortest = std::min(shortest, norm(a));
-      longest = std::max(longest, norm(a));
-    }
-    ratio = longest > 0 ? shortest / longest : 0.0;
-    if (!(sj >= 0)) sj = 0;
-  }
+  static Quad_shape shape(const Face& F, const Vec2& x) { return quad_shape({x, F.P1, F.P2, F.P3}); }
   // No face drops below its shape floor with the node at x (f_O alone lets a move that lowers
   // the node's mean squeeze one element's angle under the floor: two random designs, 0.021).
   // A face above the floor (mesh_checks.h) at x0 stays above it; one below gets no worse.
@@ -153,10 +141,10 @@ struct Node_faces {
   bool shape_ok(const Vec2& x) const {
     for (int i = 0; i < n; ++i) {
       if (f[i].fo_last <= 100.0 || above_floor(f[i], x)) continue;
-      double sj, ratio, sj0, ratio0;
-      shape(f[i], x, sj, ratio);
-      shape(f[i], x0, sj0, ratio0);
-      if (sj < std::min(scaled_jacobian_floor, sj0) || ratio < std::min(edge_ratio_floor, ratio0)) return false;
+      const Quad_shape now = shape(f[i], x), before = shape(f[i], x0);
+      if (now.scaled_jacobian < std::min(scaled_jacobian_floor, before.scaled_jacobian) ||
+          now.edge_ratio < std::min(edge_ratio_floor, before.edge_ratio))
+        return false;
     }
     return true;
   }

@@ -47,6 +47,10 @@ struct Shape_floor {
   Vec2 centre;                 ///< its centroid
   std::string problem;         ///< empty when no element is below; else where and how bad
 };
+/// One quad's shape as check_shape_floor measures it: the smallest corner scaled Jacobian (0 where
+/// an edge has zero length) and the shortest edge over the longest.
+struct Quad_shape { double scaled_jacobian; double edge_ratio; };
+Quad_shape quad_shape(const std::array<Vec2, 4>& q);
 /// Every quad against scaled_jacobian_floor and edge_ratio_floor; the message names the worst
 /// element's patch and tooth (when the mesh has gearquad's maps) and position.
 Shape_floor check_shape_floor(const Mesh& mesh, double min_scaled_jacobian = scaled_jacobian_floor,
