@@ -297,6 +297,12 @@ Mesh_run refine_reproducer(const std::string& name) {
   Run_options o;
   o.gear = gear;
   o.smooth = false;
+  in.clear();
+  in.seekg(0);
+  while (std::getline(in, line)) {
+    const auto t = line.find("--teeth ");
+    if (line.rfind("# run:", 0) == 0 && t != std::string::npos) o.teeth = std::stoi(line.substr(t + 8));
+  }
   return run_mesh(read_job(path), o);
 }
 
@@ -350,4 +356,17 @@ TEST_CASE("refinement: template-2 upgrades across a stretched region converge ab
   const Mesh_run run = refine_reproducer("stretched_upgrades_converge_z9.toml");
   check_floor(run);
   CHECK(run.refined->report.templates_upgraded > 0);
+}
+
+// Stretched elements across a whole gear (seed 9's design 463: a z 14 pinion, x -0.548, with the
+// paper's counts at nseg 4, aspect 18-40 in patches E and F): template-2 upgrades split both
+// long edges of each upgraded element, and every coarser element across them in turn; on the
+// whole gear that went on past the 256 passes allowed, the upgrades were dropped and 68
+// template-1 pieces stayed below the floor (0.021). A stretched element with its two long edges
+// split is now halved between their midpoints (squarer pieces, no further edge split), and one
+// with a single long edge split takes the opposite one too instead of template 2.
+TEST_CASE("refinement: stretched elements are halved across their long edges instead of upgraded", "[refinement]") {
+  const Mesh_run run = refine_reproducer("stretched_halves_s9_d463.toml");
+  check_floor(run);
+  CHECK(run.refined->report.halves > 0);
 }

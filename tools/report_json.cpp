@@ -17,6 +17,7 @@ nlohmann::ordered_json refinement_json(const Mesh_run& run) {
   r["new_nodes_templates"] = rr.new_nodes_templates;
   r["template1_elements"] = rr.template1;
   r["template2_elements"] = rr.template2;
+  r["halves_elements"] = rr.halves; // stretched elements split in two instead of template 2
   r["balance_splits"] = rr.balance_splits;
   r["closure_splits"] = rr.closure_splits;
   nlohmann::ordered_json areas = nlohmann::ordered_json::array();

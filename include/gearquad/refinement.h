@@ -67,11 +67,14 @@ struct Refinement_report {
   /// Template-1 elements made template 2 because no centre put their pieces above the shape
   /// floor (mesh_checks.h; stretched elements).
   std::size_t templates_upgraded = 0;
+  /// Stretched elements (template 1 below the shape floor at every corner) split in two between
+  /// the midpoints of opposite edges instead of template 2, which would split their other edges too.
+  std::size_t halves = 0;
   double seconds = 0.0;
 };
 
 struct Refined_mesh {
-  Mesh mesh;  ///< same property maps as the base mesh; f:gq_level and f:gq_transition (1, 2) set
+  Mesh mesh;  ///< same property maps as the base mesh; f:gq_level and f:gq_transition (1, 2; 3 for halves) set
   Refinement_report report;
 };
 

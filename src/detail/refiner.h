@@ -215,7 +215,8 @@ struct Refiner {
   std::size_t balance();
 };
 
-/// kind 0: no template; 1: template 1 at `corner`; 2: template 2.
+/// kind 0: no template; 1: template 1 at `corner`; 2: template 2; 3: halves, the element split
+/// between the midpoints of edges `corner` and `corner` + 2 (transitions.cpp: stretched elements).
 struct Template_choice { std::uint8_t kind = 0, corner = 0; };
 
 /// Transition templates for every leaf (refinement/transitions.cpp): Gamma_i from the coarsest
@@ -226,7 +227,8 @@ std::vector<int> choose_templates(Refiner& refiner, std::vector<Template_choice>
 using Dyadic = std::array<std::uint32_t, 2>;
 
 /// The pieces of template `tc` on cell c as dyadic points of its face, and the index of the
-/// centre in each piece; returns the number of pieces (refinement/template_centre.cpp).
+/// centre in each piece (-1: none, for halves); returns the number of pieces
+/// (refinement/template_centre.cpp).
 int template_layout(const Cell& c, Template_choice tc, std::array<std::array<Dyadic, 4>, 4>& d, std::array<int, 4>& at);
 
 /// A template's pieces as points (the centre at its patch-map point) and the centre's index in each.
@@ -250,6 +252,10 @@ struct Centre_fit {
   double scaled_jacobian = 0; ///< the smallest over the pieces at `at`
 };
 Centre_fit fit_template_centre(const Template_pieces& pieces, const Vec2& start, bool until_floor = false);
+
+/// Whether pieces without a centre (halves) are valid and at twice the shape floor, as
+/// fit_template_centre holds template pieces.
+bool pieces_meet_floor(const Template_pieces& pieces);
 
 class Side_work;
 

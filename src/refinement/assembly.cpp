@@ -134,9 +134,15 @@ public:
     std::array<int, 4> at;
     const int pieces = template_layout(c, tc, d, at);
     if (tc.kind == 2) ++report_.template2;
+    else if (tc.kind == 3) ++report_.halves;
     else { ++report_.template1; ++report_.template1_by_corner[tc.corner]; }
     std::array<std::array<int, 4>, 4> n{};
     for (int p = 0; p < pieces; ++p) n[p] = ids(d[p]);
+    if (tc.kind == 3) { // no centre
+      for (int p = 0; p < pieces; ++p) add_face(c, n[p], d[p]);
+      template_nodes_.push_back(n);
+      return;
+    }
     const int centre = n[0][at[0]];
     Template_pieces T;
     T.count = pieces;

@@ -61,14 +61,14 @@ struct Evaluation {
 };
 
 // The pieces with the centre at x.
-Evaluation evaluate(const Template_pieces& T, const Vec2& x) {
+Evaluation evaluate(const Template_pieces& T, const Vec2* x) {
   Evaluation e;
   e.valid = true;
   e.sj = 1;
   e.ratio = 1;
   for (int p = 0; p < T.count; ++p) {
     std::array<Vec2, 4> q = T.q[p];
-    q[T.at[p]] = x;
+    if (x) q[T.at[p]] = *x;
     e.valid = e.valid && quad_is_positive(q);
     double lo = 1e300, hi = 0;
     for (int k = 0; k < 4; ++k) {
@@ -83,6 +83,8 @@ Evaluation evaluate(const Template_pieces& T, const Vec2& x) {
   }
   return e;
 }
+
+Evaluation evaluate(const Template_pieces& T, const Vec2& x) { return evaluate(T, &x); }
 
 // Template pieces are held to twice the floor: smoothing moves their nodes afterwards, and a
 // piece made just above the floor was measured to end below it (0.0505 -> 0.041 on a stretched
@@ -165,11 +167,20 @@ Centre_fit fit_template_centre(const Template_pieces& T, const Vec2& start, bool
   return fit;
 }
 
+bool pieces_meet_floor(const Template_pieces& T) { return meets_floor(evaluate(T, nullptr)); }
+
 int template_layout(const Cell& c, Template_choice tc, std::array<std::array<Dyadic, 4>, 4>& d, std::array<int, 4>& at) {
   const std::uint32_t s = ONE >> c.level, h = s / 2, u0 = c.i * s, v0 = c.j * s;
   const Dyadic cor[4] = {{u0, v0}, {u0 + s, v0}, {u0 + s, v0 + s}, {u0, v0 + s}};
   const Dyadic mid[4] = {{u0 + h, v0}, {u0 + s, v0 + h}, {u0 + h, v0 + s}, {u0, v0 + h}};
   const Dyadic O{u0 + h, v0 + h};
+  if (tc.kind == 3) {
+    const int e = tc.corner;
+    d[0] = {cor[e], mid[e], mid[(e + 2) % 4], cor[(e + 3) % 4]};
+    d[1] = {mid[e], cor[(e + 1) % 4], cor[(e + 2) % 4], mid[(e + 2) % 4]};
+    at = {-1, -1, -1, -1};
+    return 2;
+  }
   if (tc.kind == 2) {
     for (int k = 0; k < 4; ++k) { d[k] = {cor[k], mid[k], O, mid[(k + 3) % 4]}; at[k] = 2; }
     return 4;

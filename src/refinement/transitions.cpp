@@ -83,7 +83,7 @@ private:
   // Memoized over the passes: a leaf's nodes do not move until assembly.
   bool fits(int ci, int corner) {
     if (!upgrades_on_) return true;
-    const Key k = static_cast<Key>(ci) * 4 + static_cast<Key>(corner);
+    const Key k = static_cast<Key>(ci) * 8 + static_cast<Key>(corner);
     if (const int* v = fits_memo_.find(k)) return *v != 0;
     Template_choice tc;
     tc.kind = 1;
@@ -92,6 +92,28 @@ private:
     const bool ok = fit_template_centre(T, T.q[0][T.at[0]], true).meets_floor;
     fits_memo_.insert(k, ok ? 1 : 0);
     return ok;
+  }
+  // Whether leaf ci split between the midpoints of edges e and e + 2 (halves) is above the floor
+  // and cuts across its long direction (edges e and e + 2 the longer pair), so that the halves
+  // are squarer than the leaf; halves along it would double the aspect ratio.
+  bool halves_fit(int ci, int e) {
+    if (!upgrades_on_) return false;
+    const Key k = static_cast<Key>(ci) * 8 + 4 + static_cast<Key>(e % 2);
+    if (const int* v = fits_memo_.find(k)) return *v != 0;
+    Template_choice tc;
+    tc.kind = 3;
+    tc.corner = static_cast<std::uint8_t>(e % 2);
+    const Template_pieces T = template_pieces(r_, ci, tc);
+    const auto& q = T.q[0]; // leaf corner e, midpoints of e and e + 2, leaf corner e + 3
+    const double split = 2 * (norm(q[1] - q[0]) + norm(q[3] - q[2])), across = norm(q[0] - q[3]) + norm(q[2] - q[1]);
+    const bool ok = split > across && pieces_meet_floor(T);
+    fits_memo_.insert(k, ok ? 1 : 0);
+    return ok;
+  }
+  // A stretched leaf: template 1 is below the floor at every corner.
+  bool stretched(int ci) {
+    for (int k = 0; k < 4; ++k) if (fits(ci, k)) return false;
+    return upgrades_on_;
   }
   int graph_node(Key k) {
     const auto ins = gindex_.insert(k, static_cast<int>(gkey_.size()));
@@ -193,6 +215,8 @@ private:
       const auto sp = split_edges(ci, n);
       if (n == 0 || n == 4) continue;
       const bool upgraded = static_cast<std::size_t>(ci) < upgraded_.size() && upgraded_[ci];
+      // Opposite edges split on a stretched leaf: halves, which split no further edge.
+      if (n == 2 && sp[0] == sp[2] && !upgraded && stretched(ci) && halves_fit(ci, sp[0] ? 0 : 1)) continue;
       if (n == 2 && !upgraded) {
         int corner = -1;
         for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) corner = (k + 1) % 4;
@@ -215,8 +239,11 @@ private:
         // The corner between e and pick; the other end when template 1 there cannot be put
         // above the shape floor, and template 2 when neither can.
         const int corner = pick == other0 ? c0 : c1;
+        // Neither end: halves across to the opposite edge when they are above the floor (they
+        // split one edge, template 2 three), else template 2.
         if (!fits(ci, corner)) {
           if (fits(ci, corner == c0 ? c1 : c0)) pick = pick == other0 ? other1 : other0;
+          else if (stretched(ci) && halves_fit(ci, e)) pick = (e + 2) % 4;
           else { pick = -1; ++upgrades_; }
         }
         if (pick >= 0) add_edge(ci, pick, work);
@@ -234,6 +261,7 @@ private:
       const auto sp = split_edges(ci, n);
       Template_choice tc;
       if (n == 4) tc.kind = 2;
+      else if (n == 2 && sp[0] == sp[2]) { tc.kind = 3; tc.corner = sp[0] ? 0 : 1; }
       else if (n == 2)
         for (int k = 0; k < 4; ++k)
           if (sp[k] && sp[(k + 1) % 4]) { tc.kind = 1; tc.corner = static_cast<std::uint8_t>((k + 1) % 4); }
