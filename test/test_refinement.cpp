@@ -362,9 +362,9 @@ TEST_CASE("refinement: template-2 upgrades across a stretched region converge ab
 // paper's counts at nseg 4, aspect 18-40 in patches E and F): template-2 upgrades split both
 // long edges of each upgraded element, and every coarser element across them in turn; on the
 // whole gear that went on past the 256 passes allowed, the upgrades were dropped and 68
-// template-1 pieces stayed below the floor (0.021). A stretched element with its two long edges
-// split is now halved between their midpoints (squarer pieces, no further edge split), and one
-// with a single long edge split takes the opposite one too instead of template 2.
+// template-1 pieces stayed below the floor (0.021). An element with a long edge split where
+// template 1 fits at neither end now takes the opposite edge too and is halved between the
+// midpoints (squarer pieces, one further split instead of template 2's three).
 TEST_CASE("refinement: stretched elements are halved across their long edges instead of upgraded", "[refinement]") {
   const Mesh_run run = refine_reproducer("stretched_halves_s9_d463.toml");
   check_floor(run);

@@ -64,8 +64,9 @@ private:
   std::vector<char>& in_conflict_;
   const std::vector<char>& upgraded_; // leaves that take template 2 once any edge is split
   std::size_t upgrades_ = 0;
-  Key_map& fits_memo_; // (leaf, corner) -> whether template 1 there can be above the floor
+  Key_map& fits_memo_; // (leaf, corner) -> whether template 1 there can be above the floor; (leaf, 4 + e % 2) halves
   bool upgrades_on_;
+  Key_map halved_{64}; // leaves the closure halved because template 1 fits at neither end of their split edge
   Key_map split_{1024}, colour_{1024}, gindex_{1024}; // split edges by midpoint key; colours and graph index by node key
   std::vector<Key> gkey_;
   std::vector<std::vector<int>> gadj_;
@@ -110,10 +111,11 @@ private:
     fits_memo_.insert(k, ok ? 1 : 0);
     return ok;
   }
-  // A stretched leaf: template 1 is below the floor at every corner.
-  bool stretched(int ci) {
-    for (int k = 0; k < 4; ++k) if (fits(ci, k)) return false;
-    return upgrades_on_;
+  // Halves for leaf ci whose edges e and e + 2 are split: where template 1 fits at neither end of
+  // e (the leaves the closure halves below when only e is split), template 2 would be the choice.
+  bool halves_for(int ci, int e) {
+    if (halved_.contains(static_cast<Key>(ci))) return true;
+    return halves_fit(ci, e) && !fits(ci, e) && !fits(ci, (e + 1) % 4);
   }
   int graph_node(Key k) {
     const auto ins = gindex_.insert(k, static_cast<int>(gkey_.size()));
@@ -216,7 +218,7 @@ private:
       if (n == 0 || n == 4) continue;
       const bool upgraded = static_cast<std::size_t>(ci) < upgraded_.size() && upgraded_[ci];
       // Opposite edges split on a stretched leaf: halves, which split no further edge.
-      if (n == 2 && sp[0] == sp[2] && !upgraded && stretched(ci) && halves_fit(ci, sp[0] ? 0 : 1)) continue;
+      if (n == 2 && sp[0] == sp[2] && !upgraded && halves_for(ci, sp[0] ? 0 : 2)) continue;
       if (n == 2 && !upgraded) {
         int corner = -1;
         for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) corner = (k + 1) % 4;
@@ -243,7 +245,7 @@ private:
         // split one edge, template 2 three), else template 2.
         if (!fits(ci, corner)) {
           if (fits(ci, corner == c0 ? c1 : c0)) pick = pick == other0 ? other1 : other0;
-          else if (stretched(ci) && halves_fit(ci, e)) pick = (e + 2) % 4;
+          else if (halves_fit(ci, e)) { pick = (e + 2) % 4; halved_.insert(static_cast<Key>(ci), 1); }
           else { pick = -1; ++upgrades_; }
         }
         if (pick >= 0) add_edge(ci, pick, work);
