@@ -15,6 +15,7 @@
 #include "detail/key_map.h"
 
 #include <array>
+#include <deque>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -195,6 +196,7 @@ struct Refiner {
   int absolute_level(const Cell& c) const { return faces[c.face].level + c.level; }
 
   // --- refinement/refiner.cpp ---
+  void setup_face(Face_index f);
   void aliases(int f, std::uint32_t U, std::uint32_t V, std::vector<std::array<std::uint32_t, 3>>& out) const;
   void leaves_touching(int f, std::uint32_t U, std::uint32_t V, std::vector<int>& out, int below = max_depth + 1) const;
   std::vector<int> leaves() const;
@@ -209,8 +211,12 @@ struct Refiner {
   void split(int ci);
   /// Splits leaves while `needs_split` asks, then balances; returns the balance splits.
   /// `before_balance`, when given, is called once the split tests are done (to start work that
-  /// runs beside the balance: it must not touch the refiner).
-  std::size_t subdivide(const Split_test& needs_split, const std::function<void()>& before_balance = {});
+  /// runs beside the balance: it must not touch the refiner). `top_level` >= 0: the test has no
+  /// side effects, may run on two threads, and splits no leaf at or above this absolute level.
+  std::size_t subdivide(const Split_test& needs_split, const std::function<void()>& before_balance = {},
+                        int top_level = -1);
+  void test_round(const Split_test& needs_split, bool pure, int top_level, const std::deque<int>& work, std::size_t round,
+                  std::vector<char>& wants);
   /// Strong 2:1 balance over the cells split since the last call; returns the splits it made.
   std::size_t balance();
 };

@@ -75,6 +75,16 @@ detail::Split_test split_test(const Refinement_options& o) {
   };
 }
 
+// With areas only, split_test is a pure function (the exact tests, on two threads too) that
+// splits no leaf at or above the areas' highest level: that level. With fields (user callbacks,
+// which may throw for a level above max_level at any leaf): -1, every leaf tested in order.
+int pure_split_top(const Refinement_options& o) {
+  if (!o.fields.empty()) return -1;
+  int top = 0;
+  for (const auto& a : o.areas) top = std::max(top, a.level);
+  return top;
+}
+
 } // namespace
 
 Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Refinement_options& o) {
@@ -103,7 +113,7 @@ Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Ref
   // The output mesh's storage is allocated on a second thread beside the balance and the
   // templates, sized for the leaves before the balance (with room for more).
   std::optional<detail::Refined_mesh_storage> storage;
-  out.report.balance_splits = R.subdivide(split_test(o), [&] { storage.emplace(R); });
+  out.report.balance_splits = R.subdivide(split_test(o), [&] { storage.emplace(R); }, pure_split_top(o));
   if (!storage) storage.emplace(R);
   std::vector<detail::Template_choice> choice;
   const std::vector<int> leaves = detail::choose_templates(R, choice, out.report);

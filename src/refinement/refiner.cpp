@@ -1,5 +1,6 @@
 // Node identity of the refinement quadtree across input faces (detail/refiner.h).
 #include "detail/refiner.h"
+#include "detail/side_work.h"
 #include "gearquad/error.h"
 
 #include <cmath>
@@ -16,37 +17,54 @@ Refiner::Refiner(const Gear_model& m, const Mesh& in)
   const std::size_t nf = input.number_of_faces() + input.number_of_removed_faces();
   faces.resize(nf);
   root.assign(nf, -1);
-  for (Face_index f : input.faces()) {
-    Face_info& fi = faces[f.idx()];
-    int k = 0;
-    std::array<Halfedge_index, 4> hs;
-    for (auto g : CGAL::halfedges_around_face(input.halfedge(f), input)) { if (k < 4) hs[k] = g; ++k; }
-    if (k != 4) throw Error("refine_locally needs an all-quad mesh: face " + std::to_string(f.idx()) + " has " +
-                            std::to_string(k) + " vertices");
-    fi.uv = input_maps.corners[f];
-    fi.patch = input_maps.patch[f];
-    fi.tooth = input_maps.tooth[f];
-    fi.level = input_maps.level[f];
-    fi.transition = input_maps.transition[f];
-    if (fi.patch < 0 || fi.patch > 7 || !tooth_slot.count(fi.tooth))
-      throw Error("refine_locally: face " + std::to_string(f.idx()) + " has patch " + std::to_string(fi.patch) +
-                  " and tooth " + std::to_string(fi.tooth) + ", which the model's section does not hold: refine "
-                  "a mesh made from this model");
-    // Corner 0 is the vertex at the logical corner uv[0]: find it rather than assume where
-    // the face's halfedge starts.
-    const Vec2 c0 = rotate(patch_point(model.decomposition, fi.patch, fi.uv.uv[0][0], fi.uv.uv[0][1]),
-                           model.section.rotation(fi.tooth));
-    int start = 0;
-    double best = 1e300;
-    for (int q = 0; q < 4; ++q) {
-      const auto& p = input.point(input.source(hs[q]));
-      const double d = std::hypot(p.x() - c0.x, p.y() - c0.y);
-      if (d < best) { best = d; start = q; }
-    }
-    for (int q = 0; q < 4; ++q) { fi.v[q] = input.source(hs[(start + q) % 4]); fi.e[q] = input.edge(hs[(start + q) % 4]); }
+  std::vector<Face_index> list(input.faces().begin(), input.faces().end());
+  // Each face's setup reads only the input: two halves on two threads for big meshes, the
+  // first error in face order thrown (the second half's only when the first has none).
+  const std::size_t n = list.size(), half = n / 2;
+  auto setup = [&](std::size_t from, std::size_t to) { for (std::size_t i = from; i < to; ++i) setup_face(list[i]); };
+  if (n >= 20000 && Side_work::parallel()) {
+    Side_work second({}, [&](const Stage_progress&) { setup(half, n); });
+    setup(0, half);
+    second.join();
+  } else {
+    setup(0, n);
+  }
+  cells.reserve(n);
+  for (Face_index f : list) {
     root[f.idx()] = static_cast<int>(cells.size());
     cells.push_back({static_cast<int>(f.idx()), 0, 0, 0, -1});
   }
+}
+
+// faces[f] from the input mesh and its maps.
+void Refiner::setup_face(Face_index f) {
+  Face_info& fi = faces[f.idx()];
+  int k = 0;
+  std::array<Halfedge_index, 4> hs;
+  for (auto g : CGAL::halfedges_around_face(input.halfedge(f), input)) { if (k < 4) hs[k] = g; ++k; }
+  if (k != 4) throw Error("refine_locally needs an all-quad mesh: face " + std::to_string(f.idx()) + " has " +
+                          std::to_string(k) + " vertices");
+  fi.uv = input_maps.corners[f];
+  fi.patch = input_maps.patch[f];
+  fi.tooth = input_maps.tooth[f];
+  fi.level = input_maps.level[f];
+  fi.transition = input_maps.transition[f];
+  if (fi.patch < 0 || fi.patch > 7 || !tooth_slot.count(fi.tooth))
+    throw Error("refine_locally: face " + std::to_string(f.idx()) + " has patch " + std::to_string(fi.patch) +
+                " and tooth " + std::to_string(fi.tooth) + ", which the model's section does not hold: refine "
+                "a mesh made from this model");
+  // Corner 0 is the vertex at the logical corner uv[0]: find it rather than assume where
+  // the face's halfedge starts.
+  const Vec2 c0 = rotate(patch_point(model.decomposition, fi.patch, fi.uv.uv[0][0], fi.uv.uv[0][1]),
+                         model.section.rotation(fi.tooth));
+  int start = 0;
+  double best = 1e300;
+  for (int q = 0; q < 4; ++q) {
+    const auto& p = input.point(input.source(hs[q]));
+    const double d = std::hypot(p.x() - c0.x, p.y() - c0.y);
+    if (d < best) { best = d; start = q; }
+  }
+  for (int q = 0; q < 4; ++q) { fi.v[q] = input.source(hs[(start + q) % 4]); fi.e[q] = input.edge(hs[(start + q) % 4]); }
 }
 
 // Every (face, U, V) that denotes the same point as (f, U, V).

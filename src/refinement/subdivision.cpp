@@ -51,9 +51,43 @@ void Refiner::flush_positions() {
   pending.clear();
 }
 
+// The split decisions of the first `round` cells of `work` (1: split). Without `pure`, in
+// order on this thread, each test making its cell's corner nodes as it reads them (the first
+// generation's cells have none yet). With `pure` (a test without side effects, safe on two
+// threads, that splits no leaf at or above `top_level`), cells at or above it are not tested,
+// and a generation of cells whose nodes are all made is tested in two halves on two threads.
+void Refiner::test_round(const Split_test& needs_split, bool pure, int top_level, const std::deque<int>& work,
+                         std::size_t round, std::vector<char>& wants) {
+  wants.assign(round, 0);
+  bool nodes_made = pure;
+  for (std::size_t i = 0; i < round && nodes_made; ++i) nodes_made = cells[work[i]].nodes[0] >= 0;
+  auto test = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) {
+      Cell& c = cells[work[i]];
+      if (c.child >= 0) continue;
+      const int level = absolute_level(c);
+      if (pure && level >= top_level) {
+        corner_nodes(c); // as the test would have (made already when nodes_made: nothing written)
+        continue;
+      }
+      wants[i] = needs_split(quad_of(c), level);
+    }
+  };
+  if (nodes_made && round >= 20000 && Side_work::parallel()) {
+    Side_work second({}, [&](const Stage_progress&) { test((round + 1) / 2, round); });
+    test(0, (round + 1) / 2);
+    second.join();
+  } else {
+    test(0, round);
+  }
+}
+
 // Breadth first: the cells of one generation are tested (their corners' positions made by the
-// previous generation's splits, flushed before), their children queued for the next.
-std::size_t Refiner::subdivide(const Split_test& needs_split, const std::function<void()>& before_balance) {
+// previous generation's splits, flushed before), their children queued for the next. A test
+// reads only its cell's corners, which no split of the same generation changes, so a
+// generation's tests come before its splits (the first generation's interleaved with them: its
+// tests make the corner nodes, in order).
+std::size_t Refiner::subdivide(const Split_test& needs_split, const std::function<void()>& before_balance, int top_level) {
   std::deque<int> work;
   for (std::size_t ci = 0; ci < cells.size(); ++ci) if (cells[ci].child < 0) work.push_back(static_cast<int>(ci));
   struct Deferred { // positions deferred within this call, also when a test throws
@@ -61,16 +95,26 @@ std::size_t Refiner::subdivide(const Split_test& needs_split, const std::functio
     explicit Deferred(Refiner& r_) : r(r_) { r.defer_positions = true; }
     ~Deferred() { r.defer_positions = false; }
   };
+  const bool pure = top_level >= 0;
   std::size_t splits = 0;
   {
     const Deferred deferred(*this);
-    while (!work.empty()) {
+    std::vector<char> wants;
+    for (bool first = true; !work.empty(); first = false) {
       flush_positions();
-      for (std::size_t round = work.size(); round > 0; --round) {
+      const std::size_t round = work.size();
+      if (!first) test_round(needs_split, pure, top_level, work, round, wants);
+      for (std::size_t i = 0; i < round; ++i) {
         const int ci = work.front();
         work.pop_front();
-        if (cells[ci].child >= 0) continue;
-        if (!needs_split(quad_of(cells[ci]), absolute_level(cells[ci]))) continue;
+        if (first) { // test and split in turn: the tests make the corner nodes, in this order
+          if (cells[ci].child >= 0) continue;
+          const int level = absolute_level(cells[ci]);
+          if (pure && level >= top_level) { corner_nodes(cells[ci]); continue; }
+          if (!needs_split(quad_of(cells[ci]), level)) continue;
+        } else if (!wants[i]) {
+          continue;
+        }
         split(ci);
         for (int k = 0; k < 4; ++k) work.push_back(cells[ci].child + k);
       }
