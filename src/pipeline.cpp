@@ -221,12 +221,23 @@ Mesh_run run_mesh(const Job& job_in, const Run_options& o) {
   // A left-driving pair is meshed in the frame the model stages use: its mirror image (job.h).
   const Job job = driving_frame_job(job_in);
   const Tooth tooth = make_tooth(job, o.gear);
+  if (job.gears.size() < 2 || !(job.centre_distance > 0.0)) return run_mesh(job, tooth, std::nullopt, o);
+  // The pair's contact (for the areas at Q) does not depend on the base mesh: found on a second
+  // thread beside it (detail/side_work.h); its error, as before, comes first.
   std::optional<Contact_result> contact;
-  if (job.gears.size() >= 2 && job.centre_distance > 0.0) {
+  detail::Side_work contact_work({}, [&](const Stage_progress&) {
     const Tooth other = make_tooth(job, o.gear == 1 ? 2 : 1);
     contact = o.gear == 1 ? job_contact(job, tooth, other) : job_contact(job, other, tooth);
+  });
+  Base_mesh base;
+  try {
+    base = run_base_mesh(job, tooth, o);
+  } catch (...) {
+    contact_work.join(); // the contact's error first, as when it ran before the base mesh
+    throw;
   }
-  return run_mesh(job, tooth, contact, o);
+  contact_work.join();
+  return run_mesh(job, tooth, std::move(base), contact, o);
 }
 
 namespace {
