@@ -157,6 +157,29 @@ TEST_CASE("threads: a refinement on two threads gives the one-thread mesh, maps 
   CHECK(differ == 0);
 }
 
+TEST_CASE("threads: a refinement by areas, tested on two threads and not at their top level, equals the same by level fields", "[threads]") {
+  // Areas only: a generation's split tests run before its splits, in two halves on two threads,
+  // and leaves at the areas' highest level are not tested. The same areas as level fields (user
+  // callbacks): every leaf tested, in order, on one thread. Both must split the same leaves.
+  Seeding_options so;
+  so.nseg = 32;
+  Base_mesh bm = make_base_mesh(make_section(make_rack_tooth(gq_test::paper_gear()), 3), so);
+  const std::vector<Refinement_area> areas = {circle_area(Point_2(0.0, 27.0), 12.0, 1, "all"),
+                                              circle_area(Point_2(0.0, 29.0), 2.0, 2, "near"),
+                                              circle_area(Point_2(0.5, 29.5), 0.6, 3, "nearer")};
+  Refinement_options by_areas, by_fields;
+  by_areas.areas = areas;
+  for (const Refinement_area& a : areas) by_fields.fields.push_back(level_field(a));
+  const Refined_mesh a = refine_locally(bm, by_areas), f = refine_locally(bm, by_fields);
+  REQUIRE(a.mesh.number_of_faces() > 4 * 81192 / 2);
+  REQUIRE(a.report.elements_by_level.size() >= 4); // levels 0-3 all present
+  CHECK(a.report.balance_splits == f.report.balance_splits);
+  CHECK(a.report.subdivided_elements == f.report.subdivided_elements);
+  CHECK(a.report.elements_by_level == f.report.elements_by_level);
+  CHECK(mesh_vtu(a.mesh, Vtu_encoding::raw) == mesh_vtu(f.mesh, Vtu_encoding::raw));
+  CHECK(mesh_msh(a.mesh, true) == mesh_msh(f.mesh, true));
+}
+
 TEST_CASE("threads: a base mesh whose arrays were first touched on a second thread equals the one-thread mesh", "[threads]") {
   // 3 teeth at nseg 32: 81,192 elements, above the size at which make_base_mesh touches the
   // mesh's arrays on a second thread while the template is built.
