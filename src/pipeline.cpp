@@ -374,7 +374,13 @@ Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_
   // A left-driving job is modelled as its mirror image driven clockwise (job.h); idempotent.
   const Job job = driving_frame_job(job_in);
   check_pair_job(job, o);
-  const std::array<Tooth, 2> teeth{make_tooth(job, 1), make_tooth(job, 2)};
+  // Gear 2's tooth beside gear 1's; gear 1's error first, as one after the other.
+  std::array<Tooth, 2> teeth;
+  {
+    detail::Side_work tooth2({}, [&](const Stage_progress&) { teeth[1] = make_tooth(job, 2); });
+    teeth[0] = make_tooth(job, 1);
+    tooth2.join();
+  }
   // Both base meshes once: the contact refinement measures them, run_mesh goes on from them.
   // They do not depend on the pair analysis: made beside it (detail/side_work.h).
   std::array<Base_mesh, 2> base;

@@ -4,6 +4,7 @@
 #include "report_json.h"
 #include "huge_pages.h"
 #include "progress.h"
+#include "detail/side_work.h"
 
 #include "gearquad/argyris.h"
 #include "gearquad/error.h"
@@ -138,16 +139,26 @@ int cmd_model(const std::string& job_path, const std::string& dir, const std::st
   print_warnings(fm);
   timing["model"] = P.done(t, "model built", std::to_string(fm.body[0].mesh.number_of_faces()) + " + " +
                                                  std::to_string(fm.body[1].mesh.number_of_faces()) + " elements");
+  // The meshes' files do not depend on the deck: made in memory on a second thread while the
+  // deck is formatted (detail::Side_work; both only read the model), then written after it.
+  std::string vtu[2];
+  double secs_vtu = 0;
+  detail::Side_work vtu_work({}, [&](const Stage_progress&) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int g = 0; g < 2; ++g) vtu[g] = mesh_vtu(fm.body[g].mesh, enc);
+    secs_vtu = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
   t = P.begin("writing the deck");
   const std::string deck = write_inp(fm, dialect == "abaqus" ? Dialect::abaqus : Dialect::calculix);
   timing["deck"] = P.done(t, "deck formatted");
+  vtu_work.join(); // rethrows the writer's error
   make_dir(dir);
   Output_files out;
   out.open(out_path(dir, "model.inp")).write(deck);
   t = P.begin("writing the meshes");
-  write_vtu(out.open(out_path(dir, "mesh_gear1.vtu")), fm.body[0].mesh, enc);
-  write_vtu(out.open(out_path(dir, "mesh_gear2.vtu")), fm.body[1].mesh, enc);
-  timing["write_vtu"] = P.done(t, "wrote mesh_gear1.vtu, mesh_gear2.vtu");
+  out.open(out_path(dir, "mesh_gear1.vtu")).write(vtu[0]);
+  out.open(out_path(dir, "mesh_gear2.vtu")).write(vtu[1]);
+  timing["write_vtu"] = secs_vtu + P.done(t, "wrote mesh_gear1.vtu, mesh_gear2.vtu");
   nlohmann::ordered_json r;
   r["gearquad_version"] = version();
   r["job"] = job_path;
