@@ -1,5 +1,6 @@
 #include "gearquad/base_mesh.h"
 #include "detail/quad_builder.h"
+#include "detail/refiner.h"
 #include "detail/side_work.h"
 #include "gearquad/error.h"
 #include "gearquad/mesh_checks.h"
@@ -139,14 +140,30 @@ Size_bound size_bound(const Seeds& s, int teeth) {
 
 } // namespace
 
-Vec2 patch_point(const Decomposition& d, int patch, double xi, double eta) {
+namespace detail {
+
+void patch_side_points(const Decomposition& d, int patch, bool xi_sides, double u, std::array<Vec2, 2>& out) {
   const Patch& P = patches()[patch];
-  const Vec2 B = side_point(d, P.sides[side_bottom], xi), T = side_point(d, P.sides[side_top], xi);
-  const Vec2 L = side_point(d, P.sides[side_left], eta), R = side_point(d, P.sides[side_right], eta);
+  if (xi_sides) out = {side_point(d, P.sides[side_bottom], u), side_point(d, P.sides[side_top], u)};
+  else out = {side_point(d, P.sides[side_left], u), side_point(d, P.sides[side_right], u)};
+}
+
+Vec2 patch_point_of_sides(const Decomposition& d, int patch, double xi, double eta, const Vec2& B, const Vec2& T,
+                          const Vec2& L, const Vec2& R) {
+  const Patch& P = patches()[patch];
   const Vec2 &X00 = d.points[P.corners[0]], &X10 = d.points[P.corners[1]];
   const Vec2 &X11 = d.points[P.corners[2]], &X01 = d.points[P.corners[3]];
   return B * (1 - eta) + T * eta + L * (1 - xi) + R * xi -
          (X00 * ((1 - xi) * (1 - eta)) + X10 * (xi * (1 - eta)) + X11 * (xi * eta) + X01 * ((1 - xi) * eta));
+}
+
+} // namespace detail
+
+Vec2 patch_point(const Decomposition& d, int patch, double xi, double eta) {
+  const Patch& P = patches()[patch];
+  const Vec2 B = side_point(d, P.sides[side_bottom], xi), T = side_point(d, P.sides[side_top], xi);
+  const Vec2 L = side_point(d, P.sides[side_left], eta), R = side_point(d, P.sides[side_right], eta);
+  return detail::patch_point_of_sides(d, patch, xi, eta, B, T, L, R);
 }
 
 Gear_model make_gear_model(const Section& section, const Seeding_options& options, Base_mesh_report* report) {

@@ -15,8 +15,10 @@
 #include "detail/key_map.h"
 
 #include <array>
+#include <atomic>
 #include <deque>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <unordered_map>
@@ -50,6 +52,37 @@ struct Face_info {
 /// field asks for more.
 using Split_test = std::function<bool(const std::array<Vec2, 4>&, int)>;
 
+/// The patch map's pieces (base_mesh.cpp; patch_point is patch_point_of_sides of the side points):
+/// the bottom and top sides' points at xi (`xi_sides`), or the left and right sides' at eta.
+void patch_side_points(const Decomposition& d, int patch, bool xi_sides, double u, std::array<Vec2, 2>& out);
+Vec2 patch_point_of_sides(const Decomposition& d, int patch, double xi, double eta, const Vec2& B, const Vec2& T,
+                          const Vec2& L, const Vec2& R);
+
+/// patch_side_points memoized by their exact arguments (a direct-mapped cache, the newest kept):
+/// the refinement's new nodes share logical coordinates along the quadtree's grid lines, so most
+/// side points of a generation's nodes were just evaluated for a neighbour. The same doubles.
+class Side_cache {
+public:
+  Side_cache() : slots_(std::size_t(1) << bits) {}
+  std::array<Vec2, 2> at(const Decomposition& d, int patch, bool xi_sides, double u) {
+    std::uint64_t b;
+    std::memcpy(&b, &u, sizeof b);
+    const int tag = 2 * patch + (xi_sides ? 0 : 1);
+    Slot& s = slots_[((b ^ (static_cast<std::uint64_t>(tag) << 56)) * 0x9e3779b97f4a7c15ull) >> (64 - bits)];
+    if (s.tag != tag || s.bits != b) {
+      s.tag = tag;
+      s.bits = b;
+      patch_side_points(d, patch, xi_sides, u, s.p);
+    }
+    return s.p;
+  }
+
+private:
+  static constexpr int bits = 14;
+  struct Slot { std::uint64_t bits = 0; int tag = -1; std::array<Vec2, 2> p; };
+  std::vector<Slot> slots_;
+};
+
 struct Refiner {
   const Gear_model& model;
   const Mesh& input;
@@ -74,6 +107,9 @@ struct Refiner {
   struct Pending { int id, face; std::uint32_t U, V; };
   bool defer_positions = false;
   std::vector<Pending> pending;
+  // The early storage's counts (Refined_mesh_storage::Early), published by split().
+  struct Growth_target { std::atomic<std::size_t>* nodes; std::atomic<std::size_t>* leaves; };
+  Growth_target growth{nullptr, nullptr};
 
   Refiner(const Gear_model& model, const Mesh& input);
 
@@ -137,10 +173,16 @@ struct Refiner {
     pos.push_back({0.0, 0.0});
     pending.push_back({id, f, U, V});
   }
-  Vec2 tfi_point(int f, std::uint32_t U, std::uint32_t V) const {
+  Vec2 tfi_point(int f, std::uint32_t U, std::uint32_t V, Side_cache* cache = nullptr) const {
     const Face_info& fi = faces[f];
     const auto lg = logical_at(f, U, V);
-    const Vec2 p = patch_point(model.decomposition, fi.patch, lg[0], lg[1]);
+    Vec2 p;
+    if (cache) {
+      const auto bt = cache->at(model.decomposition, fi.patch, true, lg[0]), lr = cache->at(model.decomposition, fi.patch, false, lg[1]);
+      p = patch_point_of_sides(model.decomposition, fi.patch, lg[0], lg[1], bt[0], bt[1], lr[0], lr[1]);
+    } else {
+      p = patch_point(model.decomposition, fi.patch, lg[0], lg[1]);
+    }
     const int ts = tooth_slot.at(fi.tooth);
     return {tooth_cos[ts] * p.x - tooth_sin[ts] * p.y, tooth_sin[ts] * p.x + tooth_cos[ts] * p.y};
   }
@@ -267,6 +309,14 @@ class Side_work;
 class Refined_mesh_storage {
 public:
   explicit Refined_mesh_storage(const Refiner& refiner);
+  /// Started before the subdivision (big input meshes): the second thread grows the storage as
+  /// the subdivision's counts grow (Refiner::growth, published every 256 splits), so that its
+  /// pages are touched beside the split tests too, until size_final() gives the counts the
+  /// one-shot constructor would have sized it for (same sizes, larger untouched capacity).
+  struct Early {};
+  Refined_mesh_storage(const Refiner& refiner, Early);
+  /// The counts at which the early storage stops growing: the refiner's now (after the tests).
+  void size_final(const Refiner& refiner);
   ~Refined_mesh_storage(); // waits for the second thread
   Refined_mesh_storage(const Refined_mesh_storage&) = delete;
   Refined_mesh_storage& operator=(const Refined_mesh_storage&) = delete;
@@ -275,6 +325,8 @@ public:
 
   Mesh mesh;
   Gear_maps maps;
+  struct Growth { std::atomic<std::size_t> nodes{0}, leaves{0}; std::atomic<bool> final{false}; };
+  Growth growth;
 private:
   std::unique_ptr<Side_work> work_;
 };

@@ -7,7 +7,9 @@
 #include "gearquad/error.h"
 #include "gearquad/quality.h"
 
+#include <chrono>
 #include <optional>
+#include <thread>
 
 namespace gearquad::detail {
 namespace {
@@ -301,7 +303,39 @@ Refined_mesh_storage::Refined_mesh_storage(const Refiner& r) {
   else make({});
 }
 
-Refined_mesh_storage::~Refined_mesh_storage() = default; // Side_work's destructor waits
+Refined_mesh_storage::Refined_mesh_storage(const Refiner& r, Early) {
+  // Capacity as the refiner's arrays (refine_locally): untouched, it costs no memory.
+  const std::size_t fcap = 32 * r.input.number_of_faces() + 4096, vcap = 32 * r.input.number_of_vertices() + 4096;
+  const std::size_t ecap = vcap + fcap + 1;
+  const auto caller = std::this_thread::get_id();
+  auto grow = [this, fcap, vcap, ecap, caller](const Stage_progress&) {
+    maps = add_gear_maps(mesh);
+    mesh.reserve(static_cast<Mesh::size_type>(vcap), static_cast<Mesh::size_type>(ecap), static_cast<Mesh::size_type>(fcap));
+    if (std::this_thread::get_id() == caller) return; // no thread to be had: the assembly sizes it
+    std::size_t nodes = 0, leaves = 0;
+    for (;;) {
+      const bool last = growth.final.load(std::memory_order_acquire); // the final counts were stored before
+      const std::size_t n = growth.nodes.load(std::memory_order_relaxed), l = growth.leaves.load(std::memory_order_relaxed);
+      if (n > nodes || l > leaves) {
+        nodes = std::max(n, nodes);
+        leaves = std::max(l, leaves);
+        mesh.resize(static_cast<Mesh::size_type>(nodes), static_cast<Mesh::size_type>(nodes + leaves + 1),
+                    static_cast<Mesh::size_type>(leaves)); // E = V + F - 1 on a disk
+      }
+      if (last) return;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  };
+  work_ = std::make_unique<Side_work>(Stage_progress{}, grow);
+}
+
+void Refined_mesh_storage::size_final(const Refiner& r) {
+  growth.nodes.store(r.pos.size(), std::memory_order_relaxed);
+  growth.leaves.store(r.input.number_of_faces() + 3 * r.split_log.size(), std::memory_order_relaxed);
+  growth.final.store(true, std::memory_order_release);
+}
+
+Refined_mesh_storage::~Refined_mesh_storage() { growth.final.store(true, std::memory_order_release); } // then Side_work's destructor waits
 
 void Refined_mesh_storage::join() {
   if (work_) work_->join();

@@ -110,10 +110,24 @@ Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Ref
   R.node_of = std::move(node_table);
 
   Refined_mesh out;
-  // The output mesh's storage is allocated on a second thread beside the balance and the
-  // templates, sized for the leaves before the balance (with room for more).
+  // The output mesh's storage is allocated on a second thread, sized for the leaves before the
+  // balance (with room for more). For big input meshes it is started now and grows with the
+  // subdivision (its pages touched beside the split tests too), else it is made beside the
+  // balance and the templates.
   std::optional<detail::Refined_mesh_storage> storage;
-  out.report.balance_splits = R.subdivide(split_test(o), [&] { storage.emplace(R); }, pure_split_top(o));
+  if (nf >= 20000 && detail::Side_work::parallel()) {
+    storage.emplace(R, detail::Refined_mesh_storage::Early{});
+    R.growth = {&storage->growth.nodes, &storage->growth.leaves};
+  }
+  auto before_balance = [&] {
+    if (storage) {
+      storage->size_final(R);
+      R.growth = {nullptr, nullptr}; // the balance's splits are the assembly's to size
+    } else {
+      storage.emplace(R);
+    }
+  };
+  out.report.balance_splits = R.subdivide(split_test(o), before_balance, pure_split_top(o));
   if (!storage) storage.emplace(R);
   std::vector<detail::Template_choice> choice;
   const std::vector<int> leaves = detail::choose_templates(R, choice, out.report);

@@ -5,6 +5,7 @@
 #include "gearquad/error.h"
 
 #include <deque>
+#include <optional>
 
 namespace gearquad::detail {
 
@@ -12,6 +13,10 @@ void Refiner::split(int ci) {
   corner_nodes(cells[ci]); // children inherit them, and the frontier test needs every split cell's nodes
   const Cell c = cells[ci];
   split_log.push_back(ci);
+  if (growth.nodes && (split_log.size() & 255) == 0) {
+    growth.nodes->store(pos.size(), std::memory_order_relaxed);
+    growth.leaves->store(input.number_of_faces() + 3 * split_log.size(), std::memory_order_relaxed);
+  }
   if (c.level + 1 >= max_depth)
     throw Error("refinement deeper than " + std::to_string(max_depth - 1) + " levels below an element of the input mesh");
   const int first = static_cast<int>(cells.size());
@@ -38,7 +43,10 @@ void Refiner::split(int ci) {
 
 void Refiner::flush_positions() {
   auto eval = [this](std::size_t from, std::size_t to) {
-    for (std::size_t i = from; i < to; ++i) pos[pending[i].id] = tfi_point(pending[i].face, pending[i].U, pending[i].V);
+    std::optional<Side_cache> cache; // one per thread; worth its 0.8 MB for many nodes
+    if (to - from >= 4096) cache.emplace();
+    Side_cache* c = cache ? &*cache : nullptr;
+    for (std::size_t i = from; i < to; ++i) pos[pending[i].id] = tfi_point(pending[i].face, pending[i].U, pending[i].V, c);
   };
   const std::size_t n = pending.size(), half = n / 2;
   if (n >= 20000 && Side_work::parallel()) {
