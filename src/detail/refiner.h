@@ -261,6 +261,7 @@ struct Refiner {
                   std::vector<char>& wants);
   /// Strong 2:1 balance over the cells split since the last call; returns the splits it made.
   std::size_t balance();
+  bool coarser_at_corners(const Cell& c, std::vector<std::array<std::uint32_t, 3>>& al, std::vector<int>& out) const;
 };
 
 /// kind 0: no template; 1: template 1 at `corner`; 2: template 2.

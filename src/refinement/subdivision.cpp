@@ -134,14 +134,53 @@ std::size_t Refiner::subdivide(const Split_test& needs_split, const std::functio
   return splits;
 }
 
+// Whether a leaf coarser than split cell c touches one of its corners other than the one at its
+// parent's centre (which only the parent's other children touch). Reads only; the buffers are
+// the caller's, so that two threads can ask at once.
+bool Refiner::coarser_at_corners(const Cell& c, std::vector<std::array<std::uint32_t, 3>>& al, std::vector<int>& out) const {
+  std::array<std::uint32_t, 4> U, V;
+  corners(c, U, V);
+  const int at_parent_centre = (c.i & 1) ? ((c.j & 1) ? 0 : 3) : ((c.j & 1) ? 1 : 2);
+  for (int k = 0; k < 4; ++k) {
+    if (k == at_parent_centre) continue;
+    out.clear();
+    aliases(c.face, U[k], V[k], al);
+    for (const auto& a : al) leaves_at(static_cast<int>(a[0]), a[1], a[2], out, c.level);
+    if (!out.empty()) return true;
+  }
+  return false;
+}
+
 // Strong 2:1 balance as a ripple over the cells split since the last call: the children of a
 // split cell P are one level deeper, so every leaf touching P must be at least as deep as P. A
 // leaf touching a child also touches P, and a coarser leaf touching P contains a corner of P (its
-// edge holds P's whole edge), so P's corners are the only places to look.
+// edge holds P's whole edge), so P's corners are the only places to look. Splits only make
+// leaves finer, so a cell with no coarser leaf at its corners now has none later: the cells
+// split so far are asked first (in two halves on two threads for many) and those with none
+// skipped in the ripple, which makes the same splits in the same order.
 std::size_t Refiner::balance() {
+  const std::size_t from = balanced_upto, known = split_log.size();
+  std::vector<char> coarser(known - from, 1);
+  auto ask = [&](std::size_t a, std::size_t b) {
+    std::vector<std::array<std::uint32_t, 3>> al;
+    std::vector<int> out;
+    for (std::size_t i = a; i < b; ++i) {
+      const Cell& c = cells[split_log[i]];
+      coarser[i - from] = c.level > 0 && coarser_at_corners(c, al, out);
+    }
+  };
+  const std::size_t half = from + (known - from) / 2;
+  if (known - from >= 20000 && Side_work::parallel()) {
+    Side_work second({}, [&](const Stage_progress&) { ask(half, known); });
+    ask(from, half);
+    second.join();
+  } else {
+    ask(from, known);
+  }
   std::size_t splits = 0;
   std::vector<int> touching;
   for (; balanced_upto < split_log.size(); ++balanced_upto) {
+    if (balanced_upto < known && !coarser[balanced_upto - from]) continue;
     const Cell c = cells[split_log[balanced_upto]];
     if (c.level == 0) continue;
     std::array<std::uint32_t, 4> U, V;
