@@ -304,8 +304,9 @@ Refined_mesh_storage::Refined_mesh_storage(const Refiner& r) {
 }
 
 Refined_mesh_storage::Refined_mesh_storage(const Refiner& r, Early) {
-  // Capacity as the refiner's arrays (refine_locally): untouched, it costs no memory.
-  const std::size_t fcap = 32 * r.input.number_of_faces() + 4096, vcap = 32 * r.input.number_of_vertices() + 4096;
+  // Capacity for two levels everywhere (more costs a copy when the assembly grows it): untouched,
+  // it costs no memory, only address space.
+  const std::size_t fcap = 16 * r.input.number_of_faces() + 4096, vcap = 16 * r.input.number_of_vertices() + 4096;
   const std::size_t ecap = vcap + fcap + 1;
   const auto caller = std::this_thread::get_id();
   auto grow = [this, fcap, vcap, ecap, caller](const Stage_progress&) {
