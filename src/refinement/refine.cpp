@@ -75,6 +75,16 @@ detail::Split_test split_test(const Refinement_options& o) {
   };
 }
 
+// With areas only, split_test is a pure function (the exact tests, on two threads too) that
+// splits no leaf at or above the areas' highest level: that level. With fields (user callbacks,
+// which may throw for a level above max_level at any leaf): -1, every leaf tested in order.
+int pure_split_top(const Refinement_options& o) {
+  if (!o.fields.empty()) return -1;
+  int top = 0;
+  for (const auto& a : o.areas) top = std::max(top, a.level);
+  return top;
+}
+
 } // namespace
 
 Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Refinement_options& o) {
@@ -100,10 +110,24 @@ Refined_mesh refine_locally(const Gear_model& model, const Mesh& mesh, const Ref
   R.node_of = std::move(node_table);
 
   Refined_mesh out;
-  // The output mesh's storage is allocated on a second thread beside the balance and the
-  // templates, sized for the leaves before the balance (with room for more).
+  // The output mesh's storage is allocated on a second thread, sized for the leaves before the
+  // balance (with room for more). For big input meshes it is started now and grows with the
+  // subdivision (its pages touched beside the split tests too), else it is made beside the
+  // balance and the templates.
   std::optional<detail::Refined_mesh_storage> storage;
-  out.report.balance_splits = R.subdivide(split_test(o), [&] { storage.emplace(R); });
+  if (nf >= 20000 && detail::Side_work::parallel()) {
+    storage.emplace(R, detail::Refined_mesh_storage::Early{});
+    R.growth = {&storage->growth.nodes, &storage->growth.leaves};
+  }
+  auto before_balance = [&] {
+    if (storage) {
+      storage->size_final(R);
+      R.growth = {nullptr, nullptr}; // the balance's splits are the assembly's to size
+    } else {
+      storage.emplace(R);
+    }
+  };
+  out.report.balance_splits = R.subdivide(split_test(o), before_balance, pure_split_top(o));
   if (!storage) storage.emplace(R);
   std::vector<detail::Template_choice> choice;
   const std::vector<int> leaves = detail::choose_templates(R, choice, out.report);
