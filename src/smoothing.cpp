@@ -295,6 +295,11 @@ struct Node_faces {
 
 } // namespace
 
+double relaxation(const Smoothing_options& o) {
+  if (o.relaxation != 0.0) return o.relaxation;
+  return o.power >= 2 ? 1.7 : 1.0;
+}
+
 Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.sweeps < 0) throw Error("smoothing sweeps = " + std::to_string(o.sweeps) + ": must be zero or more");
@@ -362,6 +367,8 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   }
   Local L{faces, pos};
   Node_faces NF;
+  if (!(o.relaxation == 0.0 || (o.relaxation >= 1.0 && o.relaxation < 2.0)))
+    throw Error("smoothing relaxation = " + std::to_string(o.relaxation) + ": must be 0 (automatic) or within [1, 2)");
   if (o.power < 1 || o.power > 16) throw Error("smoothing power = " + std::to_string(o.power) + ": must be within 1..16");
   NF.power = o.power;
   NF.corner_sum = o.power >= 2; // power 1 stays the paper's objective, the average f_O at the node
@@ -375,6 +382,12 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   // A node whose element neighbourhood did not move during the last sweep is at its local
   // optimum already: only nodes near a move are revisited.
   std::vector<char> dirty(nv, 1), moved(nv, 0);
+  // Over-relaxation (SOR): the Newton step times omega first. One node's step to its own optimum
+  // leaves its neighbours' errors, which Gauss-Seidel removes slowly; 1.7 reached in 10 sweeps
+  // about what 25 plain sweeps reach (README, "Mesh quality"). Power 1 keeps the paper's step.
+  const double omega = relaxation(o);
+  // A step that fails the tests is tried at 1 (the plain Newton step), then halved.
+  auto next_alpha = [](double a) { return a > 1.0 ? 1.0 : 0.5 * a; };
   for (int sweep = 0; sweep < o.sweeps; ++sweep) {
     double max_move = 0;
     std::fill(moved.begin(), moved.end(), 0);
@@ -408,10 +421,10 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         l1 = std::max(std::abs(l1), floor);
         l2 = std::max(std::abs(l2), floor);
         const Vec2 step = -(e1 * (dot(e1, G) / l1) + e2 * (dot(e2, G) / l2));
-        double alpha = 1.0;
+        double alpha = omega;
         const double cap = 0.5 * h / std::max(norm(step), 1e-300); // never jump past neighbours
         if (cap < alpha) alpha = cap;
-        for (int it = 0; it < 30; ++it, alpha *= 0.5) {
+        for (int it = 0; it < 30; ++it, alpha = next_alpha(alpha)) {
           const Vec2 y = x + step * alpha;
           if (NF.objective_below(y, f0) && NF.all_positive(y) && NF.shape_ok(y)) {
             pos[vi] = y;
@@ -431,8 +444,8 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         const double g = dfdt(s.t);
         const double hh = (dfdt(std::min(s.hi, s.t + dt)) - dfdt(std::max(s.lo, s.t - dt))) / (2 * dt);
         double step = -g / std::max(std::abs(hh), 1e-12 * std::abs(g) + 1e-300);
-        double alpha = 1.0;
-        for (int it = 0; it < 30; ++it, alpha *= 0.5) {
+        double alpha = omega;
+        for (int it = 0; it < 30; ++it, alpha = next_alpha(alpha)) {
           double t = s.t + alpha * step;
           t = std::clamp(t, s.lo + 0.1 * (s.t - s.lo), s.hi - 0.1 * (s.hi - s.t));
           const Vec2 y = at(t);

@@ -7,7 +7,8 @@
 // quality"); no move takes an element below the shape floor (mesh_checks.h) or, already
 // below it, further down: G analytic (the active corner of each element), H by central
 // differences of G and made positive definite (eigenvalues clamped), alpha halved until the
-// step lowers the objective and no adjacent element inverts (exact orientation test).
+// step lowers the objective and no adjacent element inverts (exact orientation test). With
+// power >= 2 the step is over-relaxed (alpha tried at 1.7 first, then 1: SOR; `relaxation`).
 #pragma once
 #include "gearquad/base_mesh.h"
 #include "gearquad/section.h"
@@ -30,6 +31,10 @@ struct Smoothing_report {
 /// Smooths `mesh` in place. `section` gives the boundary curves for sliding nodes (it must be
 /// the section the mesh was built on; only read when boundary == slide).
 Smoothing_report smooth_oddy(Mesh& mesh, const Section& section, const Smoothing_options& options = {});
+
+/// The relaxation factor smooth_oddy uses with these options (options.relaxation, or with 0 the
+/// automatic one: 1.7 with power >= 2, 1 with power 1).
+double relaxation(const Smoothing_options& options);
 
 /// The same with CGAL named parameters, as CGAL's own smoothing functions take them:
 ///   number_of_iterations(n)          the sweeps (default 10)

@@ -23,6 +23,11 @@ struct Smoothing_options {
   /// where two corners tie (f_O is their largest); higher powers raise the average again
   /// (README, "Mesh quality" and Method notes, "Smoothing objective").
   int power = 2;
+  /// Over-relaxation of each node's Newton step (SOR): the step times this is tried first, then
+  /// the plain step, then halves. 0 (the default): automatic, 1.7 with power >= 2 (measured on
+  /// bench/quality.py's set and the random designs: README, "Mesh quality"), 1 with power 1 (the
+  /// paper's step, so its settings keep their meshes). Else within [1, 2).
+  double relaxation = 0.0;
   /// Vertices (by Vertex_index::idx()) that must not move, beside the fixed boundary; empty: none.
   std::function<bool(std::size_t vertex)> is_constrained;
 };
