@@ -58,7 +58,7 @@ add_library(gearquad
   src/auto_areas.cpp
   src/pipeline.cpp
   src/quality.cpp
-  src/smoothing.cpp
+  src/smoothing.cpp src/smoothing_global.cpp
   src/argyris.cpp
   src/mesh_readers.cpp
   src/fe_model.cpp

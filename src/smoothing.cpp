@@ -3,6 +3,7 @@
 #include "gearquad/mesh_checks.h"
 #include "gearquad/quality.h"
 #include "detail/exact.h"
+#include "detail/smoothing_global.h"
 
 #include <algorithm>
 #include <chrono>
@@ -369,6 +370,8 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   Node_faces NF;
   if (!(o.relaxation == 0.0 || (o.relaxation >= 1.0 && o.relaxation < 2.0)))
     throw Error("smoothing relaxation = " + std::to_string(o.relaxation) + ": must be 0 (automatic) or within [1, 2)");
+  if (o.global_steps < 0) throw Error("smoothing global_steps = " + std::to_string(o.global_steps) + ": must be zero or more");
+  if (!(o.global_tolerance >= 0)) throw Error("smoothing global_tolerance = " + std::to_string(o.global_tolerance) + ": must be zero or more");
   if (o.power < 1 || o.power > 16) throw Error("smoothing power = " + std::to_string(o.power) + ": must be within 1..16");
   NF.power = o.power;
   NF.corner_sum = o.power >= 2; // power 1 stays the paper's objective, the average f_O at the node
@@ -379,6 +382,22 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     rep.oddy_max.push_back(mx);
   };
   stats();
+  // Sliding neighbours' t-ranges follow the nodes that moved.
+  auto update_ranges = [&] {
+    if (o.boundary != Boundary_motion::slide) return;
+    for (Vertex_index v : m.vertices()) {
+      if (kind[v.idx()] != 2) continue;
+      Slide& s = slide[v.idx()];
+      s.lo = 0; s.hi = 1;
+      for (auto h : CGAL::halfedges_around_target(m.halfedge(v), m)) {
+        if (!m.is_border(m.edge(h))) continue;
+        const std::size_t w = m.source(h).idx();
+        const double tn = kind[w] == 2 ? slide[w].t : M.boundary[m.source(h)].t;
+        if (M.boundary[m.source(h)].curve != s.curve && kind[w] != 2) continue;
+        if (tn < s.t) s.lo = std::max(s.lo, tn); else s.hi = std::min(s.hi, tn);
+      }
+    }
+  };
   // A node whose element neighbourhood did not move during the last sweep is at its local
   // optimum already: only nodes near a move are revisited.
   std::vector<char> dirty(nv, 1), moved(nv, 0);
@@ -459,20 +478,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         }
       }
     }
-    // Sliding neighbours' t-ranges follow the nodes that moved.
-    if (o.boundary == Boundary_motion::slide)
-      for (Vertex_index v : m.vertices()) {
-        if (kind[v.idx()] != 2) continue;
-        Slide& s = slide[v.idx()];
-        s.lo = 0; s.hi = 1;
-        for (auto h : CGAL::halfedges_around_target(m.halfedge(v), m)) {
-          if (!m.is_border(m.edge(h))) continue;
-          const std::size_t w = m.source(h).idx();
-          const double tn = kind[w] == 2 ? slide[w].t : M.boundary[m.source(h)].t;
-          if (M.boundary[m.source(h)].curve != s.curve && kind[w] != 2) continue;
-          if (tn < s.t) s.lo = std::max(s.lo, tn); else s.hi = std::min(s.hi, tn);
-        }
-      }
+    update_ranges();
     std::fill(dirty.begin(), dirty.end(), 0);
     for (std::size_t f = 0; f < faces.size(); ++f) {
       const auto& q = faces[f];
@@ -482,6 +488,28 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     ++rep.sweeps_done;
     stats();
     if (max_move < o.tolerance) break;
+  }
+  // The global phase (power >= 2; sweeps = 0 still means no smoothing): L-BFGS over the nodes
+  // whose neighbourhood moved in the last sweep, the others are at their local optimum already.
+  if (o.power >= 2 && o.global_steps > 0 && o.sweeps > 0) {
+    std::vector<detail::Global_slide> gs(nv);
+    auto to_global = [&] {
+      for (std::size_t v = 0; v < nv; ++v)
+        if (kind[v] == 2) gs[v] = {&curves[slide[v].slot], slide[v].t, slide[v].lo, slide[v].hi};
+    };
+    to_global();
+    detail::Global_problem gp{faces, pos, kind, gs, o.power, {}};
+    gp.after_step = [&] {
+      for (std::size_t v = 0; v < nv; ++v) if (kind[v] == 2) slide[v].t = gs[v].t;
+      update_ranges();
+      to_global();
+    };
+    const detail::Global_result gr = detail::smooth_global(gp, dirty, o.global_steps, o.global_tolerance);
+    rep.global_steps_done = gr.iterations;
+    double s = 0, mx = 0;
+    for (std::size_t f = 0; f < faces.size(); ++f) { const double q = L.face_oddy(static_cast<int>(f), -1, {}); s += q; mx = std::max(mx, q); }
+    rep.oddy_avg_global = faces.empty() ? 0 : s / faces.size();
+    rep.oddy_max_global = mx;
   }
   for (Vertex_index v : m.vertices()) {
     if (!kind[v.idx()]) continue;

@@ -149,9 +149,10 @@ TEST_CASE("smoothing: CGAL named parameters set the sweeps and pin constrained v
 
 // The goal of issue 11 for the paper's example (three teeth, Table 3, 10 sweeps) with the default
 // smoothing (sliding boundary, power 2): f_O max <= 3, min scaled Jacobian >= 0.5, all quads, valid.
-// With the corners' sum in the objective: 2.30 / 0.597 / 0.705 (before it 2.60 / 0.642 / 0.680,
-// which fails the three bounds below). The average goal, 0.30, is not reached (README).
-TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 2.4, average 0.61, scaled Jacobian 0.7", "[smoothing]") {
+// Over-relaxed sweeps and the global phase: 2.07 / 0.373 / 0.726 (before both 2.30 / 0.597 / 0.705,
+// the sweeps alone 2.12 / 0.534 / 0.734: each fails the average bound below, the first all three).
+// The average goal, 0.30, is not reached (README).
+TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 2.15, average 0.39, scaled Jacobian 0.72", "[smoothing]") {
   Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
   Run_options o;
   o.smooth = false;
@@ -162,14 +163,77 @@ TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 
   CHECK(defaults.power == 2);
   const Smoothing_report r = smooth_oddy(m, run.base.section, defaults);
   CHECK(r.sliding_nodes > 0);
+  CHECK(r.global_steps_done > 0);
+  CHECK(r.global_steps_done <= defaults.global_steps);
   const Quality_summary q = compute_quality(m);
   CHECK(q.elements == 1793);
   CHECK(q.triangles == 0);
   CHECK(q.inverted == 0);
-  CHECK(q.oddy_max <= 2.4);
-  CHECK(q.oddy_avg <= 0.61);
-  CHECK(q.scaled_jacobian_min >= 0.70);
+  CHECK(q.oddy_max <= 2.15);
+  CHECK(q.oddy_avg <= 0.39);
+  CHECK(q.scaled_jacobian_min >= 0.72);
+  CHECK_THAT(r.oddy_avg_global, WithinAbs(q.oddy_avg, 1e-12));
   CHECK(check_mesh(m).inverted == 0);
+  CHECK(check_shape_floor(m).below == 0);
+}
+
+// Over-relaxation (1.7, power 2) against the plain Newton step, both without the global phase:
+// the paper's example after 10 sweeps 0.534 against 0.597.
+TEST_CASE("smoothing: over-relaxed sweeps lower the paper's example's average f_O after 10 sweeps", "[smoothing]") {
+  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  Run_options o;
+  o.smooth = false;
+  const Mesh_run run = run_mesh(job, o);
+  Smoothing_options sor, plain;
+  sor.global_steps = plain.global_steps = 0;
+  plain.relaxation = 1.0;
+  CHECK(relaxation(sor) == 1.7);
+  CHECK(relaxation(plain) == 1.0);
+  Smoothing_options paper;
+  paper.power = 1;
+  CHECK(relaxation(paper) == 1.0); // the paper's settings keep the paper's step
+  Mesh a = run.mesh(), b = run.mesh();
+  const Smoothing_report ra = smooth_oddy(a, run.base.section, sor), rb = smooth_oddy(b, run.base.section, plain);
+  CHECK(ra.global_steps_done == 0);
+  CHECK(rb.global_steps_done == 0);
+  const double avg_sor = compute_quality(a).oddy_avg, avg_plain = compute_quality(b).oddy_avg;
+  INFO("over-relaxed " << avg_sor << ", plain " << avg_plain);
+  CHECK(avg_sor < 0.93 * avg_plain);
+  CHECK(check_mesh(a).inverted == 0);
+  Smoothing_options bad;
+  bad.relaxation = 2.0;
+  CHECK_THROWS_AS(smooth_oddy(a, run.base.section, bad), Error);
+  bad.relaxation = 0.0;
+  bad.global_steps = -1;
+  CHECK_THROWS_AS(smooth_oddy(a, run.base.section, bad), Error);
+}
+
+// The global phase after the sweeps: on the paper's example the average f_O 0.534 -> 0.373, and on
+// a one-tooth mesh with sliding nodes every boundary node stays on its curve, no element inverts
+// and every element stays above the shape floor.
+TEST_CASE("smoothing: the global phase lowers the average f_O and keeps sliding nodes on their curves", "[smoothing]") {
+  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+  Run_options o;
+  o.smooth = false;
+  const Mesh_run run = run_mesh(job, o);
+  Smoothing_options with, without;
+  without.global_steps = 0;
+  Mesh a = run.mesh(), b = run.mesh();
+  const Smoothing_report ra = smooth_oddy(a, run.base.section, with);
+  smooth_oddy(b, run.base.section, without);
+  const double avg_with = compute_quality(a).oddy_avg, avg_without = compute_quality(b).oddy_avg;
+  INFO("global phase " << avg_with << " after " << ra.global_steps_done << " steps, sweeps alone " << avg_without);
+  CHECK(avg_with < 0.8 * avg_without);
+  CHECK(check_mesh(a).inverted == 0);
+  CHECK(check_shape_floor(a).below == 0);
+  Gear_maps M = add_gear_maps(a);
+  for (Vertex_index u : a.vertices()) {
+    if (!a.is_border(u, false)) continue;
+    const Boundary_param p = M.boundary[u];
+    REQUIRE(p.curve >= 0);
+    const Vec2 q = run.base.section.curve(p.tooth, static_cast<Boundary_curve>(p.curve)).point(p.t);
+    CHECK(std::hypot(a.point(u).x() - q.x, a.point(u).y() - q.y) < 1e-9);
+  }
 }
 
 TEST_CASE("smoothing: power weighs the worst element: the largest f_O falls from power 1 to 2", "[smoothing]") {

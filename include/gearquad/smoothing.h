@@ -8,7 +8,9 @@
 // below it, further down: G analytic (the active corner of each element), H by central
 // differences of G and made positive definite (eigenvalues clamped), alpha halved until the
 // step lowers the objective and no adjacent element inverts (exact orientation test). With
-// power >= 2 the step is over-relaxed (alpha tried at 1.7 first, then 1: SOR; `relaxation`).
+// power >= 2 the step is over-relaxed (alpha tried at 1.7 first, then 1: SOR; `relaxation`), and
+// after the sweeps a global phase moves every node that still moves at once: L-BFGS on the sum
+// of the elements' terms, the same guards (`global_steps`; README, "Mesh quality").
 #pragma once
 #include "gearquad/base_mesh.h"
 #include "gearquad/section.h"
@@ -24,6 +26,8 @@ struct Smoothing_report {
   int sweeps_done = 0;
   std::vector<double> oddy_avg;    ///< average element f_O before sweep 1 and after each sweep
   std::vector<double> oddy_max;
+  int global_steps_done = 0;       ///< L-BFGS steps of the global phase after the sweeps
+  double oddy_avg_global = 0, oddy_max_global = 0; ///< after the global phase (when it ran)
   std::size_t free_nodes = 0, sliding_nodes = 0;
   double seconds = 0.0;
 };

@@ -28,6 +28,15 @@ struct Smoothing_options {
   /// bench/quality.py's set and the random designs: README, "Mesh quality"), 1 with power 1 (the
   /// paper's step, so its settings keep their meshes). Else within [1, 2).
   double relaxation = 0.0;
+  /// With power >= 2, after the sweeps: at most this many L-BFGS steps moving every node whose
+  /// neighbourhood moved in the last sweep at once, on the sum of the elements' terms (same
+  /// guards). Gauss-Seidel sweeps stop far from converged (the paper's example: f_O average 0.534
+  /// after 10, 0.420 after 100 plain sweeps; 0.373 with this phase). 0: none. Power 1 (the
+  /// paper's settings) has no global phase.
+  int global_steps = 100;
+  /// The global phase stops when ten steps together lowered the objective by less than this
+  /// fraction of it.
+  double global_tolerance = 1e-4;
   /// Vertices (by Vertex_index::idx()) that must not move, beside the fixed boundary; empty: none.
   std::function<bool(std::size_t vertex)> is_constrained;
 };
