@@ -213,22 +213,12 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     stats();
     if (max_move < o.tolerance) break;
   }
-  // The global phase (power >= 2; sweeps = 0 still means no smoothing): L-BFGS over the nodes
-  // whose neighbourhood moved in the last sweep, the others are at their local optimum already.
+  // The global phase (power >= 2; sweeps = 0 still means no smoothing): L-BFGS over the free
+  // nodes whose neighbourhood moved in the last sweep; the others are at their local optimum.
   if (o.power >= 2 && o.global_steps > 0 && o.sweeps > 0) {
-    std::vector<detail::Global_slide> gs(nv);
-    auto to_global = [&] {
-      for (std::size_t v = 0; v < nv; ++v)
-        if (kind[v] == 2) gs[v] = {&curves[slide[v].slot], slide[v].t, slide[v].lo, slide[v].hi};
-    };
-    to_global();
-    detail::Global_problem gp{faces, pos, kind, gs, o.power, {}};
-    gp.after_step = [&] {
-      for (std::size_t v = 0; v < nv; ++v) if (kind[v] == 2) slide[v].t = gs[v].t;
-      update_ranges();
-      to_global();
-    };
-    const detail::Global_result gr = detail::smooth_global(gp, dirty, o.global_steps, o.global_tolerance);
+    detail::Global_problem gp{faces, pos, std::vector<char>(nv, 0), o.power};
+    for (std::size_t v = 0; v < nv; ++v) gp.moves[v] = kind[v] == 1 && dirty[v];
+    const detail::Global_result gr = detail::smooth_global(gp, o.global_steps, o.global_tolerance);
     rep.global_steps_done = gr.iterations;
     double s = 0, mx = 0;
     for (std::size_t f = 0; f < faces.size(); ++f) { const double q = L.face_oddy(static_cast<int>(f), -1, {}); s += q; mx = std::max(mx, q); }

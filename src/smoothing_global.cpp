@@ -1,4 +1,4 @@
-// The global phase of the smoothing (detail/smoothing_global.h): L-BFGS over the moving nodes.
+// The global phase of the smoothing (detail/smoothing_global.h): L-BFGS over the free nodes.
 // Gauss-Seidel moves one node to its local optimum with its neighbours held, which removes the
 // error between neighbours fast and the error spread over many elements slowly (the refined
 // elements of the paper's example: f_O average 0.47 after 10 over-relaxed sweeps, 0.21 after the
@@ -58,27 +58,26 @@ double face_term(const std::array<Vec2, 4>& q, int p, Vec2* g, double& fo, bool&
   return s;
 }
 
-// The variables: per moving node (x, y) / h or, sliding, t * length / h, with h the node's
-// shortest edge, so that the objective's curvature is about alike at every node whatever the
-// element size (f_O is scale-free): the scaling is L-BFGS's preconditioner.
+// The variables: per moving node (x, y) / h, with h the node's shortest edge, so that the
+// objective's curvature is about alike at every node whatever the element size (f_O is
+// scale-free): the scaling is L-BFGS's preconditioner. Boundary nodes do not move here: where
+// they slide, the sweeps place them (sliding them here too moved a pair's contact-flank nodes of
+// gear 2 9 % closer, beyond the contact rule's margin: test_pipeline_contact.cpp).
 struct Solver {
+  explicit Solver(Global_problem& p) : P(p) {}
   Global_problem& P;
   std::vector<std::array<int, 4>> faces; // the faces at a moving node
   std::vector<int> nodes;                // the moving nodes
   std::vector<int> slot;                 // per node: its index in nodes, or -1
-  std::vector<int> var;                  // per moving node: its first variable
-  std::vector<double> h, len;            // per moving node: length scale, curve length (sliding)
-  std::vector<Vec2> tangent;             // per moving sliding node: unit tangent at `place`'s t
+  std::vector<double> h;                 // per moving node: its length scale
   std::vector<Vec2> pos;                 // trial positions (the fixed nodes as P.pos)
-  std::vector<double> t;                 // trial parameters of the sliding nodes
   std::vector<Vec2> gx;                  // eval's gradient per moving node
   std::vector<int> doubtful, sharp;      // eval's faces for the exact test, and with f_O > 100
   int nvar = 0;
 
-  bool sliding(int i) const { return P.kind[nodes[i]] == 2; }
   std::array<Vec2, 4> quad(const std::array<int, 4>& v) const { return {pos[v[0]], pos[v[1]], pos[v[2]], pos[v[3]]}; }
 
-  void setup(const std::vector<char>& active) {
+  void setup() {
     slot.assign(P.pos.size(), -1);
     std::vector<double> hv(P.pos.size(), inf);
     for (const auto& q : P.faces)
@@ -88,41 +87,28 @@ struct Solver {
         hv[q[(k + 1) % 4]] = std::min(hv[q[(k + 1) % 4]], e);
       }
     for (std::size_t v = 0; v < P.pos.size(); ++v) {
-      if (!P.kind[v] || !active[v] || !(hv[v] > 0) || !std::isfinite(hv[v])) continue;
+      if (!P.moves[v] || !(hv[v] > 0) || !std::isfinite(hv[v])) continue;
       slot[v] = static_cast<int>(nodes.size());
       nodes.push_back(static_cast<int>(v));
-      var.push_back(nvar);
       h.push_back(hv[v]);
-      const bool s = P.kind[v] == 2;
-      len.push_back(s ? P.slide[v].curve->length() : 1.0);
-      tangent.push_back(s ? P.slide[v].curve->sample(P.slide[v].t).tangent : Vec2{0, 0});
-      nvar += s ? 1 : 2;
     }
+    nvar = 2 * static_cast<int>(nodes.size());
     for (const auto& q : P.faces)
       if (slot[q[0]] >= 0 || slot[q[1]] >= 0 || slot[q[2]] >= 0 || slot[q[3]] >= 0) faces.push_back(q);
     pos = P.pos;
-    t.assign(nodes.size(), 0.0);
     gx.assign(nodes.size(), Vec2{0, 0});
   }
   std::vector<double> variables() const {
     std::vector<double> z(nvar);
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const int v = nodes[i];
-      if (sliding(static_cast<int>(i))) z[var[i]] = P.slide[v].t * len[i] / h[i];
-      else { z[var[i]] = P.pos[v].x / h[i]; z[var[i] + 1] = P.pos[v].y / h[i]; }
+      z[2 * i] = P.pos[nodes[i]].x / h[i];
+      z[2 * i + 1] = P.pos[nodes[i]].y / h[i];
     }
     return z;
   }
-  // Trial positions (and sliding parameters, tangents) for variables z.
+  // Trial positions for variables z.
   void place(const std::vector<double>& z) {
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const int v = nodes[i];
-      if (!sliding(static_cast<int>(i))) { pos[v] = {z[var[i]] * h[i], z[var[i] + 1] * h[i]}; continue; }
-      t[i] = z[var[i]] * h[i] / len[i];
-      const Curve_sample cs = P.slide[v].curve->sample(t[i]);
-      pos[v] = cs.point;
-      tangent[i] = cs.tangent;
-    }
+    for (std::size_t i = 0; i < nodes.size(); ++i) pos[nodes[i]] = {z[2 * i] * h[i], z[2 * i + 1] * h[i]};
   }
   // The objective at the trial positions and its gradient gz in the variables; lists the faces
   // for the exact orientation test and the shape floor (f_O <= 100: far above both floors, as
@@ -134,18 +120,18 @@ struct Solver {
     double s = 0;
     for (std::size_t f = 0; f < faces.size(); ++f) {
       Vec2 g[4];
-      double fo;
-      bool sure;
+      double fo = 0;
+      bool sure = true;
       s += face_term(quad(faces[f]), P.power, g, fo, sure);
       if (!std::isfinite(s)) return inf;
       if (!sure) doubtful.push_back(static_cast<int>(f));
       if (fo > 100.0) sharp.push_back(static_cast<int>(f));
       for (int k = 0; k < 4; ++k) if (slot[faces[f][k]] >= 0) gx[slot[faces[f][k]]] += g[k];
     }
-    gz.assign(nvar, 0.0);
+    gz.resize(nvar);
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      if (sliding(static_cast<int>(i))) gz[var[i]] = dot(gx[i], tangent[i]) * h[i];
-      else { gz[var[i]] = gx[i].x * h[i]; gz[var[i] + 1] = gx[i].y * h[i]; }
+      gz[2 * i] = gx[i].x * h[i];
+      gz[2 * i + 1] = gx[i].y * h[i];
     }
     return s;
   }
@@ -185,24 +171,13 @@ struct Lbfgs {
   }
 };
 
-// The largest step along d with no node moving more than 0.3 of its shortest edge and no sliding
-// node past 0.45 of the gap to a curve neighbour (two neighbours moving towards each other
-// cannot cross).
+// The largest step along d with no node moving more than 0.3 of its shortest edge.
 double step_cap(const Solver& S, const std::vector<double>& d) {
   double alpha = 1.0;
   constexpr double cap = 0.3; // 0.1 and 1.0 measured: alike on bench/quality.py's set
   for (std::size_t i = 0; i < S.nodes.size(); ++i) {
-    const int j = S.var[i];
-    if (!S.sliding(static_cast<int>(i))) {
-      const double step = std::sqrt(d[j] * d[j] + d[j + 1] * d[j + 1]);
-      if (step * alpha > cap) alpha = cap / step;
-      continue;
-    }
-    if (std::abs(d[j]) * alpha > cap) alpha = cap / std::abs(d[j]);
-    const Global_slide& s = S.P.slide[S.nodes[i]];
-    const double dt = d[j] * S.h[i] / S.len[i];
-    const double gap = dt > 0 ? s.hi - s.t : s.t - s.lo;
-    if (std::abs(dt) * alpha > 0.45 * gap) alpha = 0.45 * gap / std::abs(dt);
+    const double step = std::sqrt(d[2 * i] * d[2 * i] + d[2 * i + 1] * d[2 * i + 1]);
+    if (step * alpha > cap) alpha = cap / step;
   }
   return alpha;
 }
@@ -223,10 +198,10 @@ bool valid(const Solver& S, const std::vector<char>& above, const std::vector<Qu
 
 } // namespace
 
-Global_result smooth_global(Global_problem& P, const std::vector<char>& active, int max_iterations, double rel_tolerance) {
+Global_result smooth_global(Global_problem& P, int max_iterations, double rel_tolerance) {
   Global_result res;
-  Solver S{P};
-  S.setup(active);
+  Solver S(P);
+  S.setup();
   if (S.nvar == 0 || max_iterations <= 0) return res;
   std::vector<char> above(S.faces.size());
   std::vector<Quad_shape> shape0(S.faces.size());
@@ -260,12 +235,7 @@ Global_result smooth_global(Global_problem& P, const std::vector<char>& active, 
     std::swap(z, zn);
     std::swap(g, gn);
     F = Fn;
-    for (std::size_t i = 0; i < S.nodes.size(); ++i) {
-      const int v = S.nodes[i];
-      P.pos[v] = S.pos[v];
-      if (S.sliding(static_cast<int>(i))) P.slide[v].t = S.t[i];
-    }
-    if (P.after_step) P.after_step(); // the sliding nodes' ranges follow their neighbours
+    for (int v : S.nodes) P.pos[v] = S.pos[v];
     ++res.iterations;
     res.objective_after = F;
     // Stop when the last 10 steps together lowered the objective by less than the tolerance.

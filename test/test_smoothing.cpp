@@ -149,7 +149,7 @@ TEST_CASE("smoothing: CGAL named parameters set the sweeps and pin constrained v
 
 // The goal of issue 11 for the paper's example (three teeth, Table 3, 10 sweeps) with the default
 // smoothing (sliding boundary, power 2): f_O max <= 3, min scaled Jacobian >= 0.5, all quads, valid.
-// Over-relaxed sweeps and the global phase: 2.07 / 0.373 / 0.726 (before both 2.30 / 0.597 / 0.705,
+// Over-relaxed sweeps and the global phase: 2.13 / 0.383 / 0.727 (before both 2.30 / 0.597 / 0.705,
 // the sweeps alone 2.12 / 0.534 / 0.734: each fails the average bound below, the first all three).
 // The average goal, 0.30, is not reached (README).
 TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 2.15, average 0.39, scaled Jacobian 0.72", "[smoothing]") {
@@ -208,10 +208,10 @@ TEST_CASE("smoothing: over-relaxed sweeps lower the paper's example's average f_
   CHECK_THROWS_AS(smooth_oddy(a, run.base.section, bad), Error);
 }
 
-// The global phase after the sweeps: on the paper's example the average f_O 0.534 -> 0.373, and on
-// a one-tooth mesh with sliding nodes every boundary node stays on its curve, no element inverts
+// The global phase after the sweeps: on the paper's example the average f_O 0.534 -> 0.383; every
+// boundary node stays on its curve (the global phase moves inner nodes only), no element inverts
 // and every element stays above the shape floor.
-TEST_CASE("smoothing: the global phase lowers the average f_O and keeps sliding nodes on their curves", "[smoothing]") {
+TEST_CASE("smoothing: the global phase lowers the average f_O and keeps boundary nodes on their curves", "[smoothing]") {
   Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
   Run_options o;
   o.smooth = false;

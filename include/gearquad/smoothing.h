@@ -9,8 +9,8 @@
 // differences of G and made positive definite (eigenvalues clamped), alpha halved until the
 // step lowers the objective and no adjacent element inverts (exact orientation test). With
 // power >= 2 the step is over-relaxed (alpha tried at 1.7 first, then 1: SOR; `relaxation`), and
-// after the sweeps a global phase moves every node that still moves at once: L-BFGS on the sum
-// of the elements' terms, the same guards (`global_steps`; README, "Mesh quality").
+// after the sweeps a global phase moves every inner node that still moves at once: L-BFGS on the
+// sum of the elements' terms, the same guards (`global_steps`; README, "Mesh quality").
 #pragma once
 #include "gearquad/base_mesh.h"
 #include "gearquad/section.h"

@@ -28,11 +28,11 @@ struct Smoothing_options {
   /// bench/quality.py's set and the random designs: README, "Mesh quality"), 1 with power 1 (the
   /// paper's step, so its settings keep their meshes). Else within [1, 2).
   double relaxation = 0.0;
-  /// With power >= 2, after the sweeps: at most this many L-BFGS steps moving every node whose
-  /// neighbourhood moved in the last sweep at once, on the sum of the elements' terms (same
-  /// guards). Gauss-Seidel sweeps stop far from converged (the paper's example: f_O average 0.534
-  /// after 10, 0.420 after 100 plain sweeps; 0.373 with this phase). 0: none. Power 1 (the
-  /// paper's settings) has no global phase.
+  /// With power >= 2, after the sweeps: at most this many L-BFGS steps moving every free inner
+  /// node whose neighbourhood moved in the last sweep at once, on the sum of the elements' terms
+  /// (same guards; boundary nodes stay where the sweeps left them). The sweeps stop far from
+  /// converged (the paper's example: f_O average 0.534 after 10 over-relaxed sweeps, 0.420 after
+  /// 100 plain ones; 0.383 with this phase). 0: none. Power 1 (the paper's settings) has none.
   int global_steps = 100;
   /// The global phase stops when ten steps together lowered the objective by less than this
   /// fraction of it.
