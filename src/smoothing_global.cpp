@@ -1,9 +1,10 @@
 // The global phase of the smoothing (detail/smoothing_global.h): L-BFGS over the free nodes.
 // Gauss-Seidel moves one node to its local optimum with its neighbours held, which removes the
 // error between neighbours fast and the error spread over many elements slowly (the refined
-// elements of the paper's example: f_O average 0.47 after 10 over-relaxed sweeps, 0.21 after the
-// global phase). A quasi-Newton step moves every node at once for one gradient of the objective
-// (each face once, no Hessian): about a sixth of a sweep's instructions on the paper's example.
+// elements of the paper's example: f_O average 0.47 after 10 over-relaxed sweeps, 0.22 after the
+// global phase). A quasi-Newton step moves every free node at once for one gradient of the
+// objective (each face once, no Hessian): about a sixth of a sweep's instructions on the paper's
+// example.
 #include "detail/smoothing_global.h"
 #include "gearquad/mesh_checks.h"
 
