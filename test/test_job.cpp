@@ -116,6 +116,10 @@ TEST_CASE("job: every number is finite and in range, errors name the key", "[job
       {"smoothing", "sweeps", "100000", "smoothing.sweeps' = 100000"},
       {"smoothing", "sweeps", "2147483647", "smoothing.sweeps' = 2147483647"},
       {"smoothing", "tolerance", "nan", "smoothing.tolerance' = nan"},
+      {"smoothing", "global_steps", "100000", "smoothing.global_steps' = 100000"},
+      {"smoothing", "global_tolerance", "nan", "smoothing.global_tolerance' = nan"},
+      {"smoothing", "relaxation", "2.5", "smoothing.relaxation' = 2.5"},
+      {"smoothing", "relaxation", "0.5", "smoothing.relaxation' = 0.5"},
       {"refinement", "rotation", "inf", "refinement.rotation' = inf"},
       {"refinement", "max_level", "20", "refinement.max_level' = 20"},
       {"mesh", "nseg", "0", "mesh.nseg' = 0"},
@@ -278,4 +282,15 @@ TEST_CASE("job: model.contact_elements is read and range-checked", "[job]") {
   CHECK(read_job(with("contact_elements = 20")).model.contact_elements == 20);
   CHECK(read_job(base).model.contact_elements == 12);
   CHECK_THROWS_WITH(read_job(with("contact_elements = 1000")), Catch::Contains("model.contact_elements"));
+}
+
+TEST_CASE("job: the smoothing's global phase and relaxation are read from the job", "[job]") {
+  const std::string g = "[gear1]\nmodule = 2\nteeth = 30\n";
+  const Job j = read_job(write_job("smoothing_keys", g + "[smoothing]\nglobal_steps = 0\nglobal_tolerance = 1e-3\nrelaxation = 1.2\n"));
+  CHECK(j.smoothing.global_steps == 0);
+  CHECK(j.smoothing.global_tolerance == 1e-3);
+  CHECK(j.smoothing.relaxation == 1.2);
+  const Job d = read_job(write_job("smoothing_defaults", g + "[smoothing]\nsweeps = 10\n"));
+  CHECK(d.smoothing.global_steps == Smoothing_options{}.global_steps);
+  CHECK(d.smoothing.relaxation == 0.0);
 }

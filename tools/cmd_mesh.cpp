@@ -261,10 +261,16 @@ nlohmann::ordered_json mesh_report(const Meshed& m, const Checked& c, const std:
   else if (run.refined) r["refinement"] = refinement_json(run);
   else r["refinement"] = no_refine ? "off (--no-refine)" : "no areas in the job";
   if (m.use_argyris) r["smoothing"] = "none";
-  else if (run.smoothing)
-    r["smoothing"] = {{"sweeps", run.smoothing->sweeps_done}, {"oddy_avg_by_sweep", run.smoothing->oddy_avg},
-                      {"oddy_max_by_sweep", run.smoothing->oddy_max}, {"free_nodes", run.smoothing->free_nodes},
-                      {"sliding_nodes", run.smoothing->sliding_nodes}, {"seconds", run.smoothing->seconds}};
+  else if (run.smoothing) {
+    const Smoothing_report& s = *run.smoothing;
+    r["smoothing"] = {{"sweeps", s.sweeps_done}, {"oddy_avg_by_sweep", s.oddy_avg}, {"oddy_max_by_sweep", s.oddy_max},
+                      {"global_steps", s.global_steps_done}, {"free_nodes", s.free_nodes}, {"sliding_nodes", s.sliding_nodes},
+                      {"seconds", s.seconds}};
+    if (s.global_steps_done > 0) { // after the sweeps' last entry
+      r["smoothing"]["oddy_avg_after_global"] = s.oddy_avg_global;
+      r["smoothing"]["oddy_max_after_global"] = s.oddy_max_global;
+    }
+  }
   else r["smoothing"] = no_smooth ? "off (--no-smooth)" : "no [smoothing] in the job";
   // The paper's comparison (§5): Argyris f_O over ours, at about the same number of elements.
   if (m.want_comparison)

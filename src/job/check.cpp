@@ -74,6 +74,11 @@ void check_job(const Job& job) {
   }
   check_int(job.smoothing.sweeps, "smoothing.sweeps", 0, max_sweeps, "each sweep moves every free node once; the paper uses 10");
   check_number(job.smoothing.tolerance, "smoothing.tolerance", at_least_zero(1.0, ""), "a fraction of the element size");
+  check_int(job.smoothing.global_steps, "smoothing.global_steps", 0, max_sweeps, "L-BFGS steps after the sweeps; 0 turns the global phase off");
+  check_number(job.smoothing.global_tolerance, "smoothing.global_tolerance", at_least_zero(1.0, ""), "a fraction of the objective over ten steps");
+  if (!(job.smoothing.relaxation == 0.0 || (job.smoothing.relaxation >= 1.0 && job.smoothing.relaxation < 2.0)))
+    throw Error("job key 'smoothing.relaxation' = " + show(job.smoothing.relaxation) +
+                ": use 0 (automatic: 1.7 with power >= 2, 1 with power 1) or a value within [1, 2)");
   const Model_spec& m = job.model;
   check_number(m.penalty, "model.penalty", positive(1e15, "MPa/mm"));
   check_number(m.overlap, "model.overlap", at_least_zero(1.0, "mm"));

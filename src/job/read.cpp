@@ -222,7 +222,7 @@ Job read_job(const std::string& path) {
           "elements across the contact width; 0 turns it off");
     }
     if (const auto* sm = find_key(root, "smoothing")) {
-      check_keys(*sm, "smoothing", {"sweeps", "tolerance", "boundary", "power"});
+      check_keys(*sm, "smoothing", {"sweeps", "tolerance", "boundary", "power", "relaxation", "global_steps", "global_tolerance"});
       job.smoothing_enabled = true;
       get(*sm, "smoothing", "sweeps", job.smoothing.sweeps, 0, max_sweeps,
           "each sweep moves every free node once; the paper uses 10");
@@ -230,6 +230,12 @@ Job read_job(const std::string& path) {
           "a fraction of the element size");
       get(*sm, "smoothing", "power", job.smoothing.power, 1, 16,
           "the node's objective is the mean of f_O^power over its elements; 1 is the paper's average");
+      get(*sm, "smoothing", "relaxation", job.smoothing.relaxation, at_least_zero(2.0, ""),
+          "0 is automatic (1.7 with power >= 2, 1 with power 1), else within [1, 2)");
+      get(*sm, "smoothing", "global_steps", job.smoothing.global_steps, 0, max_sweeps,
+          "L-BFGS steps after the sweeps (power >= 2); 0 turns the global phase off");
+      get(*sm, "smoothing", "global_tolerance", job.smoothing.global_tolerance, at_least_zero(1.0, ""),
+          "a fraction of the objective over ten steps");
       std::string b = job.smoothing.boundary == Boundary_motion::slide ? "slide" : "fixed";
       get(*sm, "smoothing", "boundary", b);
       if (b == "fixed") job.smoothing.boundary = Boundary_motion::fixed;
