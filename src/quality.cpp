@@ -159,14 +159,8 @@ Quality_summary compute_quality(Mesh& m) {
     }
   };
   // The calling thread also sums up afterwards: it measures a little less than half.
-  const std::size_t n = faces.size(), half = n / 100 * 45;
-  if (n >= 50000 && detail::Side_work::parallel()) {
-    detail::Side_work second({}, [&](const Stage_progress&) { measure(half, n); });
-    measure(0, half);
-    second.join();
-  } else {
-    measure(0, n);
-  }
+  const std::size_t n = faces.size();
+  detail::split_in_two(0, n / 100 * 45, n, 50000, measure);
   Summary_acc acc(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Face_index f = faces[i];

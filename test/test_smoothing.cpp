@@ -9,11 +9,18 @@
 using namespace gearquad;
 using Catch::Matchers::WithinAbs;
 
-TEST_CASE("smoothing: the paper's refined example improves sweep by sweep, stays valid", "[smoothing]") {
-  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
+namespace {
+// The paper's example (data/paper_pair.toml, gear 1), refined, not smoothed.
+Mesh_run paper_example_unsmoothed(int teeth = 0) {
   Run_options o;
   o.smooth = false;
-  Mesh_run run = run_mesh(job, o);
+  o.teeth = teeth;
+  return run_mesh(read_job(GEARQUAD_DATA_DIR "/paper_pair.toml"), o);
+}
+} // namespace
+
+TEST_CASE("smoothing: the paper's refined example improves sweep by sweep, stays valid", "[smoothing]") {
+  Mesh_run run = paper_example_unsmoothed();
   Mesh& m = run.mesh();
   std::vector<Point_3> before;
   for (Vertex_index v : m.vertices()) before.push_back(m.point(v));
@@ -42,11 +49,7 @@ TEST_CASE("smoothing: the paper's refined example improves sweep by sweep, stays
 }
 
 TEST_CASE("smoothing: sliding boundary nodes stay on their curves", "[smoothing]") {
-  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
-  Run_options o;
-  o.smooth = false;
-  o.teeth = 1;
-  Mesh_run run = run_mesh(job, o);
+  Mesh_run run = paper_example_unsmoothed(1);
   Mesh& m = run.mesh();
   Smoothing_options so;
   so.boundary = Boundary_motion::slide;
@@ -110,10 +113,7 @@ TEST_CASE("smoothing: works on base meshes of asymmetric and undercut teeth", "[
 }
 
 TEST_CASE("smoothing: CGAL named parameters set the sweeps and pin constrained vertices", "[smoothing]") {
-  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
-  Run_options o;
-  o.smooth = false;
-  const Mesh_run run = run_mesh(job, o);
+  const Mesh_run run = paper_example_unsmoothed();
   // number_of_iterations(3) is Smoothing_options{sweeps = 3}.
   Mesh a = run.mesh(), b = run.mesh();
   Smoothing_options so;
@@ -153,10 +153,7 @@ TEST_CASE("smoothing: CGAL named parameters set the sweeps and pin constrained v
 // the sweeps alone 2.12 / 0.534 / 0.734: each fails the average bound below, the first all three).
 // The average goal, 0.30, is not reached (README).
 TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 2.15, average 0.39, scaled Jacobian 0.72", "[smoothing]") {
-  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
-  Run_options o;
-  o.smooth = false;
-  Mesh_run run = run_mesh(job, o);
+  Mesh_run run = paper_example_unsmoothed();
   Mesh& m = run.mesh();
   const Smoothing_options defaults;
   CHECK(defaults.boundary == Boundary_motion::slide);
@@ -180,10 +177,7 @@ TEST_CASE("smoothing: the default settings bring the paper's example to f_O max 
 // Over-relaxation (1.7, power 2) against the plain Newton step, both without the global phase:
 // the paper's example after 10 sweeps 0.534 against 0.597.
 TEST_CASE("smoothing: over-relaxed sweeps lower the paper's example's average f_O after 10 sweeps", "[smoothing]") {
-  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
-  Run_options o;
-  o.smooth = false;
-  const Mesh_run run = run_mesh(job, o);
+  const Mesh_run run = paper_example_unsmoothed();
   Smoothing_options sor, plain;
   sor.global_steps = plain.global_steps = 0;
   plain.relaxation = 1.0;
@@ -212,10 +206,7 @@ TEST_CASE("smoothing: over-relaxed sweeps lower the paper's example's average f_
 // boundary node stays on its curve (the global phase moves inner nodes only), no element inverts
 // and every element stays above the shape floor.
 TEST_CASE("smoothing: the global phase lowers the average f_O and keeps boundary nodes on their curves", "[smoothing]") {
-  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
-  Run_options o;
-  o.smooth = false;
-  const Mesh_run run = run_mesh(job, o);
+  const Mesh_run run = paper_example_unsmoothed();
   Smoothing_options with, without;
   without.global_steps = 0;
   Mesh a = run.mesh(), b = run.mesh();
@@ -237,10 +228,7 @@ TEST_CASE("smoothing: the global phase lowers the average f_O and keeps boundary
 }
 
 TEST_CASE("smoothing: power weighs the worst element: the largest f_O falls from power 1 to 2", "[smoothing]") {
-  Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
-  Run_options o;
-  o.smooth = false;
-  const Mesh_run run = run_mesh(job, o);
+  const Mesh_run run = paper_example_unsmoothed();
   double max_by_power[3] = {0, 0, 0};
   for (int p : {1, 2}) {
     Mesh m = run.mesh();

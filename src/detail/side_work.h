@@ -67,4 +67,17 @@ private:
   std::thread thread_;
 };
 
+// f(from, mid) here and f(mid, to) on a second thread when there are at least `min_count` items
+// and a second core, else f(from, to) here. The first error in item order is thrown: this
+// thread's, or the second's only when this one has none (Side_work's destructor drops it).
+template <class F> void split_in_two(std::size_t from, std::size_t mid, std::size_t to, std::size_t min_count, F&& f) {
+  if (to - from >= min_count && Side_work::parallel()) {
+    Side_work second({}, [&](const Stage_progress&) { f(mid, to); });
+    f(from, mid);
+    second.join();
+  } else {
+    f(from, to);
+  }
+}
+
 } // namespace gearquad::detail

@@ -20,15 +20,8 @@ Refiner::Refiner(const Gear_model& m, const Mesh& in)
   std::vector<Face_index> list(input.faces().begin(), input.faces().end());
   // Each face's setup reads only the input: two halves on two threads for big meshes, the
   // first error in face order thrown (the second half's only when the first has none).
-  const std::size_t n = list.size(), half = n / 2;
-  auto setup = [&](std::size_t from, std::size_t to) { for (std::size_t i = from; i < to; ++i) setup_face(list[i]); };
-  if (n >= 20000 && Side_work::parallel()) {
-    Side_work second({}, [&](const Stage_progress&) { setup(half, n); });
-    setup(0, half);
-    second.join();
-  } else {
-    setup(0, n);
-  }
+  const std::size_t n = list.size();
+  split_in_two(0, n / 2, n, 20000, [&](std::size_t from, std::size_t to) { for (std::size_t i = from; i < to; ++i) setup_face(list[i]); });
   cells.reserve(n);
   for (Face_index f : list) {
     root[f.idx()] = static_cast<int>(cells.size());

@@ -48,14 +48,7 @@ void Refiner::flush_positions() {
     Side_cache* c = cache ? &*cache : nullptr;
     for (std::size_t i = from; i < to; ++i) pos[pending[i].id] = tfi_point(pending[i].face, pending[i].U, pending[i].V, c);
   };
-  const std::size_t n = pending.size(), half = n / 2;
-  if (n >= 20000 && Side_work::parallel()) {
-    Side_work second({}, [&](const Stage_progress&) { eval(half, n); });
-    eval(0, half);
-    second.join();
-  } else {
-    eval(0, n);
-  }
+  split_in_two(0, pending.size() / 2, pending.size(), 20000, eval);
   pending.clear();
 }
 
@@ -169,14 +162,7 @@ std::size_t Refiner::balance() {
       coarser[i - from] = c.level > 0 && coarser_at_corners(c, al, out);
     }
   };
-  const std::size_t half = from + (known - from) / 2;
-  if (known - from >= 20000 && Side_work::parallel()) {
-    Side_work second({}, [&](const Stage_progress&) { ask(half, known); });
-    ask(from, half);
-    second.join();
-  } else {
-    ask(from, known);
-  }
+  split_in_two(from, from + (known - from) / 2, known, 20000, ask);
   std::size_t splits = 0;
   std::vector<int> touching;
   for (; balanced_upto < split_log.size(); ++balanced_upto) {
