@@ -5,6 +5,7 @@ Each case mutates one of the example inputs in data/ (or a mesh file written by 
 itself), runs the CLI under a timeout and a memory limit, and classifies the outcome:
 
   clean_error    exit 1 and 'gearquad: error:' on stderr
+  usage_error    exit 1 and CLI11's message naming the option ("Run with --help ...")
   unclear_error  a clean error whose message is a machine text ('stol', 'std::...', 'internal')
   accepted       exit 0 and no nan/inf in the outputs
   garbage        exit 0 with nan/inf in an output file
@@ -26,6 +27,7 @@ with the command (cmd.txt), stderr and the inputs.
 import argparse
 import collections
 import json
+import math
 import os
 import random
 import re
@@ -33,6 +35,7 @@ import resource
 import shutil
 import signal
 import subprocess
+import struct
 import sys
 import time
 
@@ -59,6 +62,58 @@ INJECT = [
 ]
 TEXT_SUFFIXES = (".inp", ".vtu", ".msh", ".csv", ".json", ".svg")
 NONFINITE = re.compile(rb"(?<![A-Za-z_])[-+]?(nan|inf|infinity)(?![A-Za-z_])", re.IGNORECASE)
+CLI11_USAGE = "Run with --help for more information."
+
+
+def binary_vtu_nonfinite(data):
+    """Whether a .vtu with appended raw data (gearquad's default) holds a non-finite Float32/64
+    value; None when the file is not of that kind (then it is searched as text)."""
+    at = data.find(b'<AppendedData encoding="raw">')
+    if at < 0:
+        return None
+    head = data[:at]
+    start = data.index(b"_", at) + 1
+    header = "Q" if b'header_type="UInt64"' in head else "I"
+    hsize = struct.calcsize("<" + header)
+    for m in re.finditer(rb'<DataArray[^>]*type="(Float32|Float64)"[^>]*offset="(\d+)"', head):
+        fmt = "d" if m.group(1) == b"Float64" else "f"
+        o = start + int(m.group(2))
+        (n,) = struct.unpack_from("<" + header, data, o)
+        vals = struct.unpack_from("<%d%s" % (n // struct.calcsize(fmt), fmt), data, o + hsize)
+        if not all(math.isfinite(v) for v in vals):
+            return True
+    return bool(NONFINITE.search(head))
+
+
+def binary_msh_nonfinite(data):
+    """Whether a binary Gmsh 4.1 .msh holds a non-finite node coordinate; None when not binary."""
+    m = re.search(rb"\$MeshFormat\n4\.1 1 8\n", data)
+    if not m:
+        return None
+    at = data.find(b"$Nodes\n")
+    if at < 0:
+        return False
+    o = at + len(b"$Nodes\n")
+    blocks, _, _, _ = struct.unpack_from("<4Q", data, o)
+    o += 32
+    for _ in range(blocks):
+        _, _, parametric, n = struct.unpack_from("<3iQ", data, o)
+        o += 20 + 8 * n  # the block header and the node tags
+        vals = struct.unpack_from("<%dd" % (3 * n), data, o)
+        o += 24 * n
+        if parametric or not all(math.isfinite(v) for v in vals):
+            return True  # gearquad writes no parametric nodes
+    return bool(NONFINITE.search(data[:m.end()]))
+
+
+def file_nonfinite(path):
+    with open(path, "rb") as fh:
+        data = fh.read()
+    for check in (binary_vtu_nonfinite, binary_msh_nonfinite):
+        found = check(data)
+        if found is not None:
+            return found
+    return bool(NONFINITE.search(data))
 
 
 def numbers_in(line):
@@ -303,14 +358,15 @@ def classify(rc, err, hung, outdir, stdout=b""):
     if rc in (1, 3) and "gearquad: error:" in e:
         msg = e.split("gearquad: error:", 1)[1].strip().split("\n")[0]
         return ("unclear_error" if UNCLEAR.search(msg) else "clean_error"), ""
+    # Exit 1 with CLI11's message naming the option: a usage error, as the README says.
+    if rc == 1 and e.rstrip().endswith(CLI11_USAGE) and "gearquad: error:" not in e:
+        return "usage_error", ""
     if rc == 0:
         bad = []
         for root, _, files in os.walk(outdir):
             for f in files:
-                if f.endswith(TEXT_SUFFIXES):
-                    with open(os.path.join(root, f), "rb") as fh:
-                        if NONFINITE.search(fh.read()):
-                            bad.append(f)
+                if f.endswith(TEXT_SUFFIXES) and file_nonfinite(os.path.join(root, f)):
+                    bad.append(f)
         if NONFINITE.search(stdout):
             bad.append("stdout")
         return ("garbage", ",".join(sorted(bad))) if bad else ("accepted", "")

@@ -64,9 +64,10 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
 
 # A small fixed-seed sample of the mutation fuzzer (scripts/fuzz_inputs.py; the long runs are
-# the script's): no crash, sanitizer report, hang or std::bad_alloc on 150 mutated inputs.
+# the script's): no crash, sanitizer report, hang, std::bad_alloc, non-finite number written, odd exit
+# or machine-text message on 150 mutated inputs.
 if(GEARQUAD_BUILD_TOOLS AND Python3_Interpreter_FOUND)
-  set(_fuzz_args --cases 150 --seed 1 --timeout 30 --fail-on crash,sanitizer,hang,bad_alloc)
+  set(_fuzz_args --cases 150 --seed 1 --timeout 30 --fail-on crash,sanitizer,hang,bad_alloc,garbage,other_exit,unclear_error)
   if(GEARQUAD_SANITIZE)
     list(APPEND _fuzz_args --sanitizer --timeout 120)
   endif()
