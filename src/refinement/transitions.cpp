@@ -218,7 +218,7 @@ private:
       if (n == 0 || n == 4) continue;
       const bool upgraded = static_cast<std::size_t>(ci) < upgraded_.size() && upgraded_[ci];
       // Opposite edges split on a stretched leaf: halves, which split no further edge.
-      if (n == 2 && sp[0] == sp[2] && !upgraded && halves_for(ci, sp[0] ? 0 : 2)) continue;
+      if (n == 2 && sp[0] == sp[2] && !upgraded && halves_for(ci, sp[0] ? 0 : 1)) continue;
       if (n == 2 && !upgraded) {
         int corner = -1;
         for (int k = 0; k < 4; ++k) if (sp[k] && sp[(k + 1) % 4]) corner = (k + 1) % 4;
