@@ -479,6 +479,7 @@ KINDS = [
     ("tips_do_not_reach", r"tip circles .*do not"),
     ("pitch_off_profile", r"operating pitch circle .*misses"),
     ("no_contact", r"never meet|no flank pair meshes|no contact|no tooth pair touches"),
+    ("section_misses_contact", r"section of .* does not hold tooth"),
     ("coast_interference", r"coast \(left\) flanks interfere"),
     ("size_limit", r"more than the limit of"),
     ("self_intersection", r"tooth boundary intersects itself"),
@@ -492,7 +493,7 @@ KINDS = [
 CHECKED = {"rack_pointed", "oversized_fillet", "pointed_tooth", "no_involute", "root_radius", "rim",
            "tip_below_mate_root", "pitch_off_profile"}
 # Kinds that name a real impossibility but that the formulas here do not decide.
-UNCHECKED_LEGIT = {"rack_tip_narrow", "size_limit", "no_contact", "self_intersection"}
+UNCHECKED_LEGIT = {"rack_tip_narrow", "size_limit", "no_contact", "self_intersection", "section_misses_contact"}
 
 
 def kind_of(msg):

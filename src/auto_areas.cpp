@@ -18,7 +18,6 @@ Area_context area_context(const Contact_result& c, int gear) {
 
 std::vector<Refinement_area> resolve_areas(const std::vector<Area_spec>& specs, const Section& s, const Area_context& ctx) {
   std::vector<Refinement_area> out;
-  auto in_section = [&](int k) { return std::find(s.indices.begin(), s.indices.end(), k) != s.indices.end(); };
   const std::vector<int> teeth = ctx.teeth_in_contact.empty() ? std::vector<int>{0} : ctx.teeth_in_contact;
   auto circle_at = [&](const Area_spec& a, int k, Boundary_curve c, double t, const std::string& suffix) {
     const Vec2 p = s.curve(k, c).point(t);
@@ -39,25 +38,23 @@ std::vector<Refinement_area> resolve_areas(const std::vector<Area_spec>& specs, 
       if (ctx.contacts.empty())
         throw Error("refinement area " + a.name + ": base Q needs the contact point; give [pair] with gear2 and centre_distance");
       for (const auto& [k, t] : ctx.contacts)
-        if (in_section(k)) circle_at(a, k, Boundary_curve::right_profile, t, "@" + std::to_string(k));
+        if (const auto i = s.index_of(k)) circle_at(a, *i, Boundary_curve::right_profile, t, "@" + std::to_string(*i));
       break;
     case Area_spec::Base::tension_fillet:
     case Area_spec::Base::compression_fillet: {
       const Flank f = a.base == Area_spec::Base::tension_fillet ? right_flank : left_flank;
       const double t = iso6336_fillet_t(s.tooth, f);
       for (int k : teeth)
-        if (in_section(k))
-          circle_at(a, k, f == right_flank ? Boundary_curve::right_fillet : Boundary_curve::left_fillet, t, "@" + std::to_string(k));
+        if (const auto i = s.index_of(k))
+          circle_at(a, *i, f == right_flank ? Boundary_curve::right_fillet : Boundary_curve::left_fillet, t, "@" + std::to_string(*i));
       break;
     }
     case Area_spec::Base::curve_point: {
       // On a whole gear tooth k and k + z are one tooth (a mirrored job's tooth -k included).
-      const int z = s.tooth.teeth;
-      const int k = s.full_gear ? ((a.tooth % z) + z) % z : a.tooth;
-      if (!in_section(k))
-        throw Error("refinement area " + a.name + ": tooth " + std::to_string(a.tooth) + " is not in the section");
+      const auto k = s.index_of(a.tooth);
+      if (!k) throw Error("refinement area " + a.name + ": tooth " + std::to_string(a.tooth) + " is not in the section");
       if (!(a.t >= 0.0 && a.t <= 1.0)) throw Error("refinement area " + a.name + ": t must be within [0, 1]");
-      circle_at(a, k, boundary_curve_from_string(a.curve), a.t, "");
+      circle_at(a, *k, boundary_curve_from_string(a.curve), a.t, "");
       break;
     }
     case Area_spec::Base::point: {

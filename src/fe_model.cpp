@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 
 namespace gearquad {
@@ -54,7 +55,23 @@ bool is_rim(int c) {
          c == static_cast<int>(Boundary_curve::right_rim_side);
 }
 
-bool has_tooth(const Section& s, int k) { return std::find(s.indices.begin(), s.indices.end(), k) != s.indices.end(); }
+// The fewest section teeth that hold tooth k (indices -floor((N-1)/2) .. ceil((N-1)/2)), at most z.
+int section_teeth_holding(const Section& s, int k) { return std::min(s.tooth.teeth, k > 0 ? 2 * k : 2 * -k + 1); }
+
+std::string held_teeth(const Section& s) {
+  if (s.full_gear) return "the whole gear";
+  const std::string n = std::to_string(s.size()) + (s.size() == 1 ? " tooth" : " teeth");
+  return s.size() == 1 ? n + " (tooth 0)" : n + " (teeth " + std::to_string(s.indices.front()) + " to " + std::to_string(s.indices.back()) + ")";
+}
+
+// The pair in the sections' own indices, or nullopt when a section does not hold its tooth.
+std::optional<Contact_point> in_sections(const Section& s1, const Section& s2, Contact_point p) {
+  const auto k1 = s1.index_of(p.tooth1), k2 = s2.index_of(p.tooth2);
+  if (!k1 || !k2) return std::nullopt;
+  p.tooth1 = *k1;
+  p.tooth2 = *k2;
+  return p;
+}
 
 bool same_pair(const Contact_point& a, const Contact_point& b) { return a.tooth1 == b.tooth1 && a.tooth2 == b.tooth2; }
 
@@ -73,6 +90,25 @@ double flank_gap(const Tooth& g1, const Tooth& g2, double a, const Contact_resul
   return std::max(0.0, ang) * std::abs(cross(p.world - O2, n));
 }
 
+Contact_result contacts_in_sections(const Section& s1, const Section& s2, const Contact_result& touching) {
+  Contact_result r = touching;
+  for (Contact_point& p : r.contacts) {
+    if (const std::optional<Contact_point> q = in_sections(s1, s2, p)) {
+      p = *q;
+      continue;
+    }
+    const bool gear1_misses = !s1.index_of(p.tooth1);
+    const Section& s = gear1_misses ? s1 : s2;
+    const int k = gear1_misses ? p.tooth1 : p.tooth2;
+    const int need = std::max(section_teeth_holding(s1, p.tooth1), section_teeth_holding(s2, p.tooth2));
+    throw Error("at this position gear 1's tooth " + std::to_string(p.tooth1) + " touches gear 2's tooth " + std::to_string(p.tooth2) +
+                " (tooth 0 is the tooth on the +y axis; the contact analysis' pairs carry the load), but gear " +
+                (gear1_misses ? "1" : "2") + "'s section of " + held_teeth(s) + " does not hold tooth " + std::to_string(k) +
+                ": give [section] teeth = " + std::to_string(need) + " or more, or a position where tooth 0 meshes ([refinement] rotation)");
+  }
+  return r;
+}
+
 std::vector<Pair_contact> open_flank_contacts(const Section& s1, const Section& s2, double a, const Contact_result& touching,
                                               double max_gap) {
   std::vector<Pair_contact> out;
@@ -82,13 +118,15 @@ std::vector<Pair_contact> open_flank_contacts(const Section& s1, const Section& 
   // Every flank pair that meshes at this rotation (tolerance of a whole turn): the binding one
   // sets gear 2's rotation, the same as the touching analysis.
   const Contact_result all = tooth_contact_analysis(g1, g2, a, touching.rotation1, 2 * pi);
-  for (const Contact_point& cp : all.contacts) {
+  for (const Contact_point& raw : all.contacts) {
+    const std::optional<Contact_point> cp = in_sections(s1, s2, raw);
+    if (!cp) continue;
     bool known = false;
-    for (const Contact_point& t : touching.contacts) known = known || same_pair(t, cp);
-    if (known || !has_tooth(s1, cp.tooth1) || !has_tooth(s2, cp.tooth2)) continue;
-    const double gap = flank_gap(g1, g2, a, touching, cp);
+    for (const Contact_point& t : touching.contacts) known = known || same_pair(t, *cp);
+    if (known) continue;
+    const double gap = flank_gap(g1, g2, a, touching, *cp);
     if (!(gap <= max_gap)) continue;
-    out.push_back(describe_contact(g1, g2, a, touching.rotation1, cp));
+    out.push_back(describe_contact(g1, g2, a, touching.rotation1, *cp));
   }
   std::sort(out.begin(), out.end(), [](const Pair_contact& x, const Pair_contact& y) { return x.point.tooth1 < y.point.tooth1; });
   return out;
@@ -157,7 +195,7 @@ Fe_model make_pair_model(Pair_gear gear1, Pair_gear gear2, const Contact_result&
   m.poisson_ratio = data.poisson_ratio;
   m.facewidth = data.facewidth;
   m.torque = data.torque;
-  m.contact = contact;
+  m.contact = contacts_in_sections(gear1.section, gear2.section, contact);
   const std::size_t binding = contacts_with_gaps(m, gear1.section, gear2.section, data.centre_distance, o, data.open_contacts_included);
   // Turn gear 2 into gear 1 by the overlap: the lever is the binding contact normal's distance from O2.
   const Tooth& t2 = gear2.section.tooth;

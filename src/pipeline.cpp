@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace gearquad {
@@ -288,6 +289,21 @@ Model_position analyse_model_position(const Job& job, const std::array<Tooth, 2>
   return m;
 }
 
+// The touching pairs in the sections' own indices (contacts_in_sections), before anything is
+// meshed for them; the error says where tooth 0 meshes.
+void contacts_in_sections(Model_position& m, const std::array<Base_mesh, 2>& base) {
+  try {
+    m.contact = contacts_in_sections(base[0].section, base[1].section, m.contact);
+  } catch (const Error& e) {
+    const Side_analysis& d = m.pair.side[drive_side];
+    char range[96];
+    std::snprintf(range, sizeof range, "; tooth 0 meshes for gear-1 rotations from %.6g to %.6g deg", d.contact_start_rotation1 * 180.0 / pi,
+                  d.contact_end_rotation1 * 180.0 / pi);
+    throw Error(e.what() + std::string(range));
+  }
+  for (std::size_t i = 0; i < m.pair.contacts.size(); ++i) m.pair.contacts[i].point = m.contact.contacts[i];
+}
+
 void add_open_contacts(Model_position& m, const std::array<Base_mesh, 2>& base, double centre_distance, const Model_options& o) {
   for (const Pair_contact& pc : open_flank_contacts(base[0].section, base[1].section, centre_distance, m.contact, o.open_contact_gap)) {
     m.pair.contacts.push_back(pc);
@@ -389,6 +405,7 @@ Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_
   });
   Model_position pos = analyse_model_position(job, teeth, progress);
   bases.join();
+  contacts_in_sections(pos, base);
   add_open_contacts(pos, base, job.centre_distance, o);
   Pair_analysis pair_out = pos.pair;
   const std::array<Job, 2> mj = model_contact_jobs(job, base, pos.pair, o, pair_out.warnings);

@@ -12,6 +12,12 @@ Curve Section::curve(int k, Boundary_curve c) const {
 
 Vec2 Section::point(int k, int i) const { return k == 0 ? tooth.P[i] : rotate(tooth.P[i], rotation(k)); }
 
+std::optional<int> Section::index_of(int k) const {
+  if (full_gear) return ((k % tooth.teeth) + tooth.teeth) % tooth.teeth;
+  if (indices.empty() || k < indices.front() || k > indices.back()) return std::nullopt;
+  return k;
+}
+
 Section make_section(const Tooth& tooth, int n) {
   if (n < 1 || n > tooth.teeth)
     throw Error("section teeth = " + std::to_string(n) + ": use 1 to z = " + std::to_string(tooth.teeth));

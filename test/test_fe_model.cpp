@@ -349,6 +349,67 @@ TEST_CASE("fe model: the tip-relieved pair's open flank pair gets its contact pa
   CHECK(make_pair_model(job, o).contact.contacts.size() == 1);
 }
 
+TEST_CASE("fe model: on whole gears the open flank pair on tooth -1 is kept as tooth z - 1", "[fe_model]") {
+  // Sections of 30 teeth are the whole gears: the contact analysis' tooth -1 is tooth 29 there,
+  // which the section-index check used to miss (the open pair was dropped from the deck).
+  Model_options o;
+  o.refine = false;
+  o.smooth = false;
+  o.open_contact_gap = 0.02;
+  Job job = tip_relief_at(-3.0);
+  job.section_teeth = 30;
+  const Fe_model m = make_pair_model(job, o);
+  REQUIRE(m.contact.contacts.size() == 2);
+  bool wrapped = false;
+  for (const Contact_point& cp : m.contact.contacts) {
+    CHECK((cp.tooth1 >= 0 && cp.tooth1 < 30 && cp.tooth2 >= 0 && cp.tooth2 < 30));
+    wrapped = wrapped || cp.tooth1 == 29 || cp.tooth2 == 29;
+  }
+  CHECK(wrapped);
+  const std::string deck = write_inp(m, Dialect::calculix);
+  const Deck d = parse(deck);
+  CHECK(d.keywords.at("*CONTACT PAIR") == 2);
+  for (const Model_contact_pair& p : model_contact_pairs(m)) {
+    CHECK(d.surfaces.count(p.slave) == 1);
+    CHECK(d.surfaces.count(p.master) == 1);
+    CHECK(!d.surfaces.at(p.slave).empty());
+  }
+}
+
+TEST_CASE("fe model: a touching pair outside the sections is refused with the teeth that hold it", "[fe_model]") {
+  // Design 3308 of the seed-15 robustness run: the pitch point (gear-1 rotation 1.12 deg) lies
+  // outside tooth 0's active contact (1.91 to 5.78 deg, contact ratio 0.88); the load passes
+  // between gear 1's tooth -1 and gear 2's tooth 1.
+  Job job = read_job(GEARQUAD_DATA_DIR "/../test/robustness/section_misses_contact_s15_d3308_model.toml");
+  Model_options o;
+  o.refine = false;
+  o.smooth = false;
+  for (int n : {1, 2})
+    DYNAMIC_SECTION("section teeth " << n) {
+      job.section_teeth = n;
+      CHECK_THROWS_WITH(make_pair_model(job, o), Catch::Contains("gear 1's tooth -1 touches gear 2's tooth 1") &&
+                                                     Catch::Contains("does not hold tooth -1: give [section] teeth = 3 or more") &&
+                                                     Catch::Contains("tooth 0 meshes for gear-1 rotations from"));
+    }
+  job.section_teeth = 3;
+  const Fe_model m = make_pair_model(job, o);
+  REQUIRE(m.contact.contacts.size() == 1);
+  CHECK(m.contact.contacts[0].tooth1 == -1);
+  CHECK(m.contact.contacts[0].tooth2 == 1);
+  const Deck d = parse(write_inp(m, Dialect::calculix));
+  CHECK(d.surfaces.count("G1_TM1_CONTACT") == 1);
+  CHECK(d.surfaces.count("G2_T1_CONTACT") == 1);
+  // The library's own check, on sections alone: tooth -1 is held by 3 teeth and, as z - 1, by a whole gear.
+  const Tooth t = make_tooth(job, 1);
+  Contact_result c;
+  c.contacts.push_back({});
+  c.contacts[0].tooth1 = -1;
+  CHECK_THROWS_WITH(contacts_in_sections(make_section(t, 1), make_section(make_tooth(job, 2), 1), c),
+                    Catch::Contains("gear 1's section of 1 tooth (tooth 0) does not hold tooth -1"));
+  CHECK(contacts_in_sections(make_section(t, 3), make_section(make_tooth(job, 2), 1), c).contacts[0].tooth1 == -1);
+  CHECK(contacts_in_sections(make_section(t, t.teeth), make_section(make_tooth(job, 2), 1), c).contacts[0].tooth1 == t.teeth - 1);
+}
+
 TEST_CASE("fe model: the tip-relieved pair's open flank pair closes under load in ccx and takes its share", "[fe_model][ccx]") {
   // psi = -5 deg: unloaded 2.80 um open, less than the pairs' elastic approach (about 7 um in
   // double contact): under load both pairs carry, and the torque balances over both. Refined at

@@ -130,10 +130,16 @@ struct Model_contact_pair {
 /// model.contact.contacts.
 std::vector<Model_contact_pair> model_contact_pairs(const Fe_model& model);
 
+/// `touching` (a tooth contact analysis) with its tooth pairs in the sections' own indices
+/// (Section::index_of: on a full gear tooth -1 is tooth z - 1). Throws Error naming the pair and
+/// the section teeth that would hold it when a section does not hold a touching pair's tooth: the
+/// load would have no path in the model.
+Contact_result contacts_in_sections(const Section& gear1, const Section& gear2, const Contact_result& touching);
+
 /// The flank pairs that mesh at the position of `touching` (a tooth contact analysis of the same
 /// teeth) but do not touch, with an unloaded gap along the contact normal of at most `max_gap`
-/// mm, at their closest approach (the contact analysis' point), teeth of both sections only;
-/// sorted by gear 1's tooth. Empty for max_gap <= 0.
+/// mm, at their closest approach (the contact analysis' point), teeth of both sections only (in
+/// the sections' own indices); sorted by gear 1's tooth. Empty for max_gap <= 0.
 std::vector<Pair_contact> open_flank_contacts(const Section& gear1, const Section& gear2, double centre_distance,
                                               const Contact_result& touching, double max_gap);
 

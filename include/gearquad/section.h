@@ -9,6 +9,7 @@
 #pragma once
 #include "gearquad/geometry.h"
 
+#include <optional>
 #include <vector>
 
 namespace gearquad {
@@ -25,6 +26,9 @@ struct Section {
   Curve curve(int k, Boundary_curve c) const;
   /// Point P_i (1..8) of tooth index k, in the gear frame.
   Vec2 point(int k, int i) const;
+  /// The section's own index of tooth k, or std::nullopt when the section does not hold it. On a
+  /// full gear every k is held, as k mod z (tooth -1 of a contact analysis is tooth z - 1).
+  std::optional<int> index_of(int k) const;
 };
 
 /// Section of `n_teeth` teeth of `tooth`. Throws Error when n_teeth is not in 1..z.
