@@ -373,6 +373,8 @@ Pair_gear model_gear(Mesh_run& run, int gear, const Model_options& o, std::vecto
   return pg;
 }
 
+} // namespace
+
 Pair_data job_pair_data(const Job& job) {
   Pair_data data;
   data.centre_distance = job.centre_distance;
@@ -380,11 +382,8 @@ Pair_data job_pair_data(const Job& job) {
   data.youngs_modulus = job.youngs_modulus;
   data.poisson_ratio = job.poisson_ratio;
   data.facewidth = job.gears[0].facewidth;
-  data.open_contacts_included = true; // add_open_contacts
   return data;
 }
-
-} // namespace
 
 Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_progress& progress) {
   // A left-driving job is modelled as its mirror image driven clockwise (job.h); idempotent.
@@ -421,7 +420,9 @@ Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_
   gears[0] = model_gear(runs[0], 1, o, contact_areas[0]);
   gear2.join();
   gears[1] = model_gear(runs[1], 2, o, contact_areas[1]);
-  Fe_model m = make_pair_model(std::move(gears[0]), std::move(gears[1]), *contact, job_pair_data(job), o);
+  Pair_data data = job_pair_data(job);
+  data.open_contacts_included = true; // add_open_contacts
+  Fe_model m = make_pair_model(std::move(gears[0]), std::move(gears[1]), *contact, data, o);
   m.pair = pair_out;
   m.contact_areas = std::move(contact_areas);
   return m;

@@ -189,12 +189,7 @@ TEST_CASE("contact rule: the open flank pairs the Job overload found are not sea
   const Job frame = driving_frame_job(job);
   const Contact_result touching = *job_contact(frame);
   REQUIRE(touching.contacts.size() == 1);
-  Pair_data data;
-  data.centre_distance = frame.centre_distance;
-  data.torque = frame.torque * 1000.0;
-  data.youngs_modulus = frame.youngs_modulus;
-  data.poisson_ratio = frame.poisson_ratio;
-  data.facewidth = frame.gears[0].facewidth;
+  Pair_data data = job_pair_data(frame);
   auto gear = [&](int g) {
     Run_options ro;
     ro.gear = g;

@@ -79,6 +79,10 @@ double contact_element_size(double half_width, double curvature1, double curvatu
 /// refinement measures the base meshes with it.
 double flank_node_spacing(const Mesh& mesh, int tooth, double t);
 
+/// The job's pair data for make_pair_model of fe_model.h: centre distance, torque (N mm), gear
+/// 1's facewidth, the material; open_contacts_included false (that overload finds the open pairs).
+Pair_data job_pair_data(const Job& job);
+
 /// The job's pair as a finite element model: the contact analysis once, both gears meshed by
 /// run_mesh (with the [model] contact refinement on top of the job's areas, or as Argyris
 /// meshes of about as many elements with options.method = "argyris"), then make_pair_model of
