@@ -18,6 +18,57 @@ using detail::node_smoothing::Local;
 using detail::node_smoothing::Node_faces;
 using detail::node_smoothing::inf;
 
+// The relative index (0 node, 1 P1, 2 P2, 3 P3) of the first largest of v (relative order) in
+// the face's own corner order, as Node_faces::gradient picks it.
+int first_largest_in_face_order(const double v[4], int kv) {
+  int best = 0;
+  double m = -1;
+  for (int k = 0; k < 4; ++k) {
+    const double c = v[(k - kv + 4) % 4];
+    if (c > m) { m = c; best = k; }
+  }
+  return (best - kv + 4) % 4;
+}
+
+// Node_faces::gradient for the paper's objective (power 1, f_O alone), the same doubles with
+// fewer instructions: the active corner is the only one equal to the largest value (then the
+// order does not matter); only ties, or no value above -1 (all NaN), take the face-order search.
+// The objective's term, max(0, values) there, is max(m, 0) (NaN values are skipped by both).
+template <bool with_objective>
+Vec2 gradient_fo(const Node_faces& NF, const Vec2& x, double* objective) {
+  Vec2 g{0, 0};
+  double s = 0;
+  for (int i = 0; i < NF.n; ++i) {
+    const Node_faces::Face& F = NF.f[i];
+    const Node_faces::Corners C = NF.corners(F, x);
+    const double v[4] = {C.c0, C.c1, F.opp, C.c3};
+    double m = -1;
+    for (double c : v) if (c > m) m = c;
+    if (with_objective) s += m > 0 ? m : 0.0;
+    const int ties = (v[0] == m) + (v[1] == m) + (v[2] == m) + (v[3] == m);
+    const int r = ties != 1 ? first_largest_in_face_order(v, F.kv) : v[0] == m ? 0 : v[1] == m ? 1 : v[2] == m ? 2 : 3;
+    Vec2 fa, fb;
+    if (r == 0 && C.J0 > 0) {
+      NF.corner_gradient(C.u, C.w, C.uu, C.ww, C.g12_0, C.J0, 1.0, &fa, &fb);
+      g += -(fa + fb);
+    } else if (r == 1 && C.J1 > 0) {
+      NF.corner_gradient(F.A1, C.bu, F.A1A1, C.uu, C.g12_1, C.J1, 1.0, nullptr, &fb);
+      g += fb;
+    } else if (r == 3 && C.J3 > 0) {
+      NF.corner_gradient(C.aw, F.B3, C.ww, F.B3B3, C.g12_3, C.J3, 1.0, &fa, nullptr);
+      g += fa;
+    }
+  }
+  if (with_objective) *objective = s / NF.n;
+  return g / NF.n;
+}
+
+// NF.gradient(x, objective), by gradient_fo for the paper's objective.
+Vec2 node_gradient(const Node_faces& NF, const Vec2& x, double* objective = nullptr) {
+  if (NF.corner_sum || NF.power != 1) return NF.gradient(x, objective);
+  return objective ? gradient_fo<true>(NF, x, objective) : gradient_fo<false>(NF, x, nullptr);
+}
+
 } // namespace
 
 double relaxation(const Smoothing_options& o) {
@@ -146,13 +197,13 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       // Free nodes: the gradient at x comes with the objective there (needed first).
       double f0;
       Vec2 G{0, 0};
-      if (kind[vi] == 1) G = NF.gradient(x, &f0); else f0 = NF.objective(x);
+      if (kind[vi] == 1) G = node_gradient(NF, x, &f0); else f0 = NF.objective(x);
       if (!(f0 > 0) || !std::isfinite(f0)) continue;
       if (kind[vi] == 1) {
         if (!(norm(G) * h > 1e-14 * f0)) continue; // stationary
         // Hessian by forward differences of the analytic gradient, symmetrized.
         const double e = 1e-7 * h;
-        const Vec2 gx = NF.gradient(x + Vec2{e, 0}), gy = NF.gradient(x + Vec2{0, e});
+        const Vec2 gx = node_gradient(NF, x + Vec2{e, 0}), gy = node_gradient(NF, x + Vec2{0, e});
         double a = (gx.x - G.x) / e, d = (gy.y - G.y) / e;
         double b = 0.5 * ((gx.y - G.y) + (gy.x - G.x)) / e;
         // Positive definite: clamp the eigenvalues of [[a b][b d]].
@@ -182,7 +233,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
         const double length = c.length();
         auto at = [&](double t) { return c.point(t); };
         // One sample gives the point and the tangent (the same values as point(t), tangent(t)).
-        auto dfdt = [&](double t) { const Curve_sample cs = c.sample(t); return dot(NF.gradient(cs.point), cs.tangent) * length; };
+        auto dfdt = [&](double t) { const Curve_sample cs = c.sample(t); return dot(node_gradient(NF, cs.point), cs.tangent) * length; };
         const double dt = 1e-6 * (s.hi - s.lo);
         const double g = dfdt(s.t);
         const double hh = (dfdt(std::min(s.hi, s.t + dt)) - dfdt(std::max(s.lo, s.t - dt))) / (2 * dt);
