@@ -53,6 +53,12 @@ std::optional<Quality_maps> find_quality_maps(const Mesh& m) {
 }
 
 std::array<Vertex_index, 4> quad_vertices(const Mesh& m, Face_index f) {
+  // A quad's cycle, read straight from the halfedges: the circulator's vertices in its order
+  // (h0's target first); any other cycle goes to the circulator for its error.
+  if (const Halfedge_index h0 = m.halfedge(f); h0 != Mesh::null_halfedge()) {
+    const Halfedge_index h1 = m.next(h0), h2 = m.next(h1), h3 = m.next(h2);
+    if (h1 != h0 && h2 != h0 && h3 != h0 && m.next(h3) == h0) return {m.target(h0), m.target(h1), m.target(h2), m.target(h3)};
+  }
   std::array<Vertex_index, 4> q{};
   int k = 0;
   for (Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) {

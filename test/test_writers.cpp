@@ -232,3 +232,29 @@ TEST_CASE("writers: SVG window and element-sized outlines", "[writers]") {
   w.window = std::array<double, 4>{1.0, 0.0, 0.0, 1.0};
   CHECK_THROWS_WITH(mesh_svg(bm.mesh, w), Catch::Contains("x1 > x0"));
 }
+
+TEST_CASE("writers: quad_vertices gives a face's corners in the circulator's order and names faces of other degrees", "[writers]") {
+  // The writers and the shape floor read quads through it (from the halfedges directly).
+  Base_mesh bm = make_base_mesh(make_section(make_rack_tooth(gq_test::paper_gear()), 1), Seeding_options{});
+  std::size_t differ = 0;
+  for (Face_index f : bm.mesh.faces()) {
+    std::vector<Vertex_index> around;
+    for (Vertex_index v : CGAL::vertices_around_face(bm.mesh.halfedge(f), bm.mesh)) around.push_back(v);
+    const auto q = quad_vertices(bm.mesh, f);
+    differ += around != std::vector<Vertex_index>(q.begin(), q.end());
+  }
+  CHECK(differ == 0);
+  for (int n : {3, 5}) {
+    Mesh m;
+    std::vector<Vertex_index> vs;
+    for (int k = 0; k < n; ++k) vs.push_back(m.add_vertex(Point_3(std::cos(2 * pi * k / n), std::sin(2 * pi * k / n), 0)));
+    const Face_index f = m.add_face(vs);
+    REQUIRE(f != Mesh::null_face());
+    try {
+      quad_vertices(m, f);
+      FAIL("no error for a face of " << n << " vertices");
+    } catch (const Error& e) {
+      CHECK_THAT(e.what(), Catch::Contains(n == 3 ? "has 3 vertices" : "more than four vertices"));
+    }
+  }
+}
