@@ -1,10 +1,12 @@
 #include "gearquad/mesh_checks.h"
 #include "gearquad/quality.h"
 #include "detail/exact.h"
+#include "detail/side_work.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <unordered_map>
 
 namespace gearquad {
@@ -60,9 +62,21 @@ namespace {
 Validity check_topology(const Mesh& m, Validity v) {
   auto problem = [&](const std::string& s) { if (v.problem.empty()) v.problem = s; };
   if (v.inverted) problem(std::to_string(v.inverted) + " inverted elements");
+  // CGAL's halfedge check only reads the mesh: on a second thread beside the loops below for
+  // large meshes; its problem is still named in the one-thread order.
+  bool valid = true;
+  std::optional<detail::Side_work> valid_work;
+  if (m.number_of_faces() >= 50000) valid_work.emplace(Stage_progress{}, [&](const Stage_progress&) { valid = m.is_valid(false); });
+  else valid = m.is_valid(false);
   for (Vertex_index u : m.vertices())
     if (m.is_isolated(u)) { v.conformal = false; problem("an isolated vertex"); }
-  if (!m.is_valid(false)) { v.conformal = false; problem("the halfedge structure is invalid"); }
+  bool valid_named = false;
+  auto halfedges_checked = [&] { // before the hanging nodes' problem (or at the end without border)
+    if (valid_named) return;
+    valid_named = true;
+    if (valid_work) valid_work->join();
+    if (!valid) { v.conformal = false; problem("the halfedge structure is invalid"); }
+  };
 
   // Boundary loops.
   std::vector<char> seen(m.number_of_halfedges(), 0);
@@ -113,8 +127,10 @@ Validity check_topology(const Mesh& m, Validity v) {
         if (s.has_on(p2(p))) { ++v.hanging_nodes; break; }
       }
     }
+    halfedges_checked();
     if (v.hanging_nodes) { v.conformal = false; problem(std::to_string(v.hanging_nodes) + " hanging nodes"); }
   }
+  halfedges_checked();
   return v;
 }
 
@@ -160,22 +176,46 @@ double min_scaled_jacobian(const Mesh& m) {
 
 Quad_shape quad_shape(const std::array<Vec2, 4>& q) {
   double sj = 1e300, shortest = 1e300, longest = 0;
+  // Corner c's second edge b is the previous corner's first edge reversed: the same length
+  // (squares of exact negatives), so each edge's root is taken once.
+  double len[4];
+  for (int c = 0; c < 4; ++c) len[c] = norm(q[(c + 1) % 4] - q[c]);
   for (int c = 0; c < 4; ++c) {
     const Vec2 a = q[(c + 1) % 4] - q[c], b = q[(c + 3) % 4] - q[c];
-    sj = std::min(sj, cross(a, b) / (norm(a) * norm(b)));
-    shortest = std::min(shortest, norm(a));
-    longest = std::max(longest, norm(a));
+    sj = std::min(sj, cross(a, b) / (len[c] * len[(c + 3) % 4]));
+    shortest = std::min(shortest, len[c]);
+    longest = std::max(longest, len[c]);
   }
   if (!(sj >= 0)) sj = 0; // zero-length edges: no angle
   return {sj, longest > 0 ? shortest / longest : 0.0};
 }
 
+namespace {
+
+// Face f's corners when it is a quad (its cycle read straight from the halfedges, in the order of
+// vertices_around_face); false for any other degree (m.degree decides those).
+bool quad_cycle_points(const Mesh& m, Face_index f, std::array<Vec2, 4>& q) {
+  const Halfedge_index h0 = m.halfedge(f);
+  if (h0 != Mesh::null_halfedge()) {
+    const Halfedge_index h1 = m.next(h0), h2 = m.next(h1), h3 = m.next(h2);
+    if (h1 != h0 && h2 != h0 && h3 != h0 && m.next(h3) == h0) {
+      q = {v2(m.point(m.target(h0))), v2(m.point(m.target(h1))), v2(m.point(m.target(h2))), v2(m.point(m.target(h3)))};
+      return true;
+    }
+  }
+  if (m.degree(f) != 4) return false;
+  q = quad_points(m, f);
+  return true;
+}
+
+} // namespace
+
 Shape_floor check_shape_floor(const Mesh& m, double min_sj, double min_ratio) {
   Shape_floor r;
   double worst_badness = 0; // how far below a floor, as a fraction of it
   for (Face_index f : m.faces()) {
-    if (m.degree(f) != 4) continue; // check_mesh reports those
-    const std::array<Vec2, 4> q = quad_points(m, f);
+    std::array<Vec2, 4> q;
+    if (!quad_cycle_points(m, f, q)) continue; // check_mesh reports those
     const auto [sj, ratio] = quad_shape(q);
     r.scaled_jacobian = std::min(r.scaled_jacobian, sj);
     r.edge_ratio = std::min(r.edge_ratio, ratio);

@@ -4,6 +4,7 @@
 #include "test_common.h"
 
 #include "gearquad/error.h"
+#include "gearquad/mesh_checks.h"
 #include "gearquad/mesh_writers.h"
 #include "gearquad/pipeline.h"
 #include "gearquad/quality.h"
@@ -205,4 +206,28 @@ TEST_CASE("threads: a base mesh whose arrays were first touched on a second thre
               a.boundary[v].t != b.boundary[v].t;
   for (Edge_index e : bm[0].mesh.edges()) differ += a.curve[e].curve != b.curve[e].curve || a.curve[e].tooth != b.curve[e].tooth;
   CHECK(differ == 0);
+}
+
+TEST_CASE("threads: check_mesh names a large mesh's broken halfedge structure on two threads as on one", "[threads]") {
+  // 81,192 elements: above the size at which the halfedge check runs on a second thread beside
+  // the vertex, boundary-loop and hanging-node checks.
+  Seeding_options so;
+  so.nseg = 32;
+  Base_mesh bm = make_base_mesh(make_section(make_rack_tooth(gq_test::paper_gear()), 3), so);
+  REQUIRE(bm.mesh.number_of_faces() >= 50000);
+  for (int one = 0; one < 2; ++one) {
+    const Validity ok = with_threads(one == 1, [&] { return check_mesh(bm.mesh); });
+    CHECK(ok.conformal);
+    CHECK(ok.problem.empty());
+  }
+  // A vertex whose halfedge does not end at it: only the halfedge check sees it.
+  Mesh broken = bm.mesh;
+  const Vertex_index v = *broken.vertices().begin();
+  broken.set_halfedge(v, broken.next(broken.halfedge(v)));
+  REQUIRE(broken.target(broken.halfedge(v)) != v);
+  for (int one = 0; one < 2; ++one) {
+    const Validity bad = with_threads(one == 1, [&] { return check_mesh(broken); });
+    CHECK_FALSE(bad.conformal);
+    CHECK(bad.problem == "the halfedge structure is invalid");
+  }
 }
