@@ -32,7 +32,14 @@ struct Msh_layout {
   explicit Msh_layout(const Mesh& m) {
     const Mapped mapped(m);
   const Gear_maps& M = mapped.maps;
-    for (Face_index f : m.faces()) faces_of[M.tooth[f]].push_back(f);
+    // Faces come tooth by tooth: the list of the previous face's tooth is kept, not looked up.
+    std::vector<Face_index>* list = nullptr;
+    int list_tooth = 0;
+    for (Face_index f : m.faces()) {
+      const int t = M.tooth[f];
+      if (!list || t != list_tooth) { list = &faces_of[t]; list_tooth = t; }
+      list->push_back(f);
+    }
     for (Edge_index e : m.edges())
       if (M.curve[e].curve >= 0 && m.is_border(e)) edges_of[{M.curve[e].tooth, M.curve[e].curve}].push_back(e);
     int next_tag = 1;
@@ -63,6 +70,14 @@ struct Msh_layout {
     }
   }
 };
+
+// One fixed-size binary record straight into the sink's buffer (Sink::reserve): the same bytes
+// as Sink::write, with the copy's size known here.
+template <class T, std::size_t N> void put_record(Sink& s, const std::array<T, N>& r) {
+  char* d = s.reserve(sizeof r);
+  std::memcpy(d, r.data(), sizeof r);
+  s.advance(d + sizeof r);
+}
 
 // Line elements oriented like the faces' boundary (counter-clockwise around the section).
 std::pair<Vertex_index, Vertex_index> boundary_edge(const Mesh& m, Edge_index e) {
@@ -101,11 +116,10 @@ void write_msh(Sink& s, const Mesh& m, bool binary) {
     // All nodes in the first surface's block: gmsh needs each node in one entity only.
     for (std::size_t v : {std::size_t(1), std::size_t(nv), std::size_t(1), std::size_t(nv)}) put_bin<std::size_t>(s, v);
     put_bin<int>(s, 2); put_bin<int>(s, 1); put_bin<int>(s, 0); put_bin<std::size_t>(s, nv);
-    for (std::size_t i = 1; i <= nv; ++i) put_bin<std::size_t>(s, i);
+    for (std::size_t i = 1; i <= nv; ++i) put_record<std::size_t, 1>(s, {i});
     for (Vertex_index v : m.vertices()) {
       const auto& p = m.point(v);
-      const double xyz[3] = {p.x(), p.y(), 0.0};
-      s.write(xyz, sizeof xyz);
+      put_record<double, 3>(s, {p.x(), p.y(), 0.0});
     }
     o << "\n$EndNodes\n$Elements\n";
     for (std::size_t v : {nblocks, L.elements, std::size_t(1), L.elements}) put_bin<std::size_t>(s, v);
@@ -122,8 +136,7 @@ void write_msh(Sink& s, const Mesh& m, bool binary) {
       put_bin<int>(s, 2); put_bin<int>(s, L.surfaces.at(kv.first).tag); put_bin<int>(s, 3); put_bin<std::size_t>(s, kv.second.size());
       for (auto f : kv.second) {
         const auto q = quad(m, f);
-        const std::size_t r[5] = {el++, num(q[0]) + 1, num(q[1]) + 1, num(q[2]) + 1, num(q[3]) + 1};
-        s.write(r, sizeof r);
+        put_record<std::size_t, 5>(s, {el++, num(q[0]) + 1, num(q[1]) + 1, num(q[2]) + 1, num(q[3]) + 1});
       }
     }
     o << "\n$EndElements\n";

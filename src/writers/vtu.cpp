@@ -40,6 +40,18 @@ public:
     std::memcpy(stage_.data() + used_, &v, sizeof v);
     used_ += sizeof v;
   }
+  /// put(p[0]) ... put(p[n - 1]), copied a block at a time (the same bytes and blocks).
+  template <class T> void put_all(const T* p, std::size_t n) {
+    static_assert(block % sizeof(T) == 0, "whole numbers per block");
+    while (n > 0) {
+      if (used_ == block) emit_block();
+      const std::size_t k = std::min(n, (block - used_) / sizeof(T));
+      std::memcpy(stage_.data() + used_, p, k * sizeof(T));
+      used_ += k * sizeof(T);
+      p += k;
+      n -= k;
+    }
+  }
   /// Offset of this array in the appended data, given where the data started.
   std::uint64_t finish() {
     if (used_) emit_block();
@@ -205,14 +217,19 @@ void write_vtu(Sink& s, const Mesh& m, Vtu_encoding enc) {
     for (std::uint64_t i = 0; i < nf; ++i) a.put(static_cast<std::uint8_t>(9));
     starts.push_back(a.finish());
   }
+  // Without removed faces the faces are 0 .. nf - 1: their maps' arrays are written as they are.
+  const bool dense = !m.has_garbage();
+  static_assert(sizeof(int) == sizeof(std::int32_t), "Int32 maps");
   for (auto& ia : ints) {
     Appended_array a(s, z, nbytes[k++]);
-    for (Face_index f : m.faces()) a.put(static_cast<std::int32_t>(ia.second[f]));
+    if (dense) a.put_all(ia.second.data(), nf);
+    else for (Face_index f : m.faces()) a.put(static_cast<std::int32_t>(ia.second[f]));
     starts.push_back(a.finish());
   }
   for (auto& ra : reals) {
     Appended_array a(s, z, nbytes[k++]);
-    for (Face_index f : m.faces()) a.put(static_cast<double>(ra.second[f]));
+    if (dense) a.put_all(ra.second.data(), nf);
+    else for (Face_index f : m.faces()) a.put(static_cast<double>(ra.second[f]));
     starts.push_back(a.finish());
   }
   o << "\n</AppendedData>\n</VTKFile>\n";
