@@ -18,10 +18,17 @@ Vec2 v2(const Point_3& p) { return {p.x(), p.y()}; }
 } // namespace
 
 bool quad_is_positive(const std::array<Vec2, 4>& q) {
-  for (int k = 0; k < 4; ++k)
-    if (CGAL::orientation(detail::to_cgal(q[(k + 3) % 4]), detail::to_cgal(q[k]), detail::to_cgal(q[(k + 1) % 4])) !=
-        CGAL::LEFT_TURN)
+  for (int k = 0; k < 4; ++k) {
+    // The corner's determinant in doubles first: beyond 1e-12 of its terms' sum it is far past
+    // its rounding (a few units of 1e-16 of that sum), so the corner turns left; the exact
+    // predicate decides the rest, and sums near underflow or overflow (not finite).
+    const Vec2& p = q[(k + 3) % 4];
+    const double ax = q[k].x - p.x, ay = q[k].y - p.y, bx = q[(k + 1) % 4].x - p.x, by = q[(k + 1) % 4].y - p.y;
+    const double terms = std::abs(ax * by) + std::abs(ay * bx);
+    if (terms > 1e-280 && terms < 1e280 && ax * by - ay * bx > 1e-12 * terms) continue;
+    if (CGAL::orientation(detail::to_cgal(p), detail::to_cgal(q[k]), detail::to_cgal(q[(k + 1) % 4])) != CGAL::LEFT_TURN)
       return false;
+  }
   return true;
 }
 

@@ -19,10 +19,14 @@ Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
   double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
   double cr[4], dt[4];
   bool all_left = true;
+  // Corner k's second edge is corner k-1's first reversed: the same length (the squares of exact
+  // negatives), so each edge's root is taken once.
+  double len[4];
+  for (int k = 0; k < 4; ++k) len[k] = norm(q[(k + 1) % 4] - q[k]);
   for (int k = 0; k < 4; ++k) {
     const Vec2 a = q[(k + 1) % 4] - q[k], b = q[(k + 3) % 4] - q[k];
     r.oddy = std::max(r.oddy, oddy_corner(a, b));
-    const double la = norm(a), lb = norm(b);
+    const double la = len[k], lb = len[(k + 3) % 4];
     r.scaled_jacobian = std::min(r.scaled_jacobian, cross(a, b) / (la * lb));
     cr[k] = cross(a, b);
     dt[k] = dot(a, b);
