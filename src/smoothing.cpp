@@ -116,7 +116,10 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     curves.push_back(section.curve(tooth, static_cast<Boundary_curve>(curve)));
     return static_cast<int>(curves.size()) - 1;
   };
-  std::vector<Slide> slide(nv);
+  // Only the sliding nodes (on the boundary) have a Slide: slide_at gives its index.
+  std::vector<Slide> slides;
+  std::vector<int> slide_at(nv, -1);
+  auto slide = [&](std::size_t v) -> Slide& { return slides[slide_at[v]]; };
   std::vector<char> kind(nv, 0); // 0 fixed, 1 free, 2 sliding
   for (Vertex_index v : m.vertices()) {
     if (o.is_constrained && o.is_constrained(v.idx())) continue; // the caller's constrained vertices stay
@@ -137,7 +140,8 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       if (tn < b.t) lo = std::max(lo, tn); else hi = std::min(hi, tn);
     }
     if (!ok || lo < 0 || hi > 1) continue;
-    slide[v.idx()] = {b.curve, b.tooth, b.t, lo, hi, curve_slot(b.tooth, b.curve)};
+    slide_at[v.idx()] = static_cast<int>(slides.size());
+    slides.push_back({b.curve, b.tooth, b.t, lo, hi, curve_slot(b.tooth, b.curve)});
     kind[v.idx()] = 2;
     ++rep.sliding_nodes;
   }
@@ -162,12 +166,12 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     if (o.boundary != Boundary_motion::slide) return;
     for (Vertex_index v : m.vertices()) {
       if (kind[v.idx()] != 2) continue;
-      Slide& s = slide[v.idx()];
+      Slide& s = slide(v.idx());
       s.lo = 0; s.hi = 1;
       for (auto h : CGAL::halfedges_around_target(m.halfedge(v), m)) {
         if (!m.is_border(m.edge(h))) continue;
         const std::size_t w = m.source(h).idx();
-        const double tn = kind[w] == 2 ? slide[w].t : M.boundary[m.source(h)].t;
+        const double tn = kind[w] == 2 ? slide(w).t : M.boundary[m.source(h)].t;
         if (M.boundary[m.source(h)].curve != s.curve && kind[w] != 2) continue;
         if (tn < s.t) s.lo = std::max(s.lo, tn); else s.hi = std::min(s.hi, tn);
       }
@@ -228,7 +232,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
           }
         }
       } else {
-        Slide& s = slide[vi];
+        Slide& s = slide(vi);
         const Curve& c = curves[s.slot];
         const double length = c.length();
         auto at = [&](double t) { return c.point(t); };
@@ -267,6 +271,11 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   // The global phase (power >= 2; sweeps = 0 still means no smoothing): L-BFGS over the free
   // nodes whose neighbourhood moved in the last sweep; the others are at their local optimum.
   if (o.power >= 2 && o.global_steps > 0 && o.sweeps > 0) {
+    // The sweeps' node-to-face lists are not needed any more: their memory goes before the
+    // global phase's (its peak is the command's at 10^6 elements).
+    std::vector<int>().swap(adj);
+    std::vector<int>().swap(count);
+    std::vector<char>().swap(moved);
     detail::Global_problem gp{faces, pos, std::vector<char>(nv, 0), o.power};
     for (std::size_t v = 0; v < nv; ++v) gp.moves[v] = kind[v] == 1 && dirty[v];
     const detail::Global_result gr = detail::smooth_global(gp, o.global_steps, o.global_tolerance);
@@ -279,7 +288,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   for (Vertex_index v : m.vertices()) {
     if (!kind[v.idx()]) continue;
     m.point(v) = Point_3(pos[v.idx()].x, pos[v.idx()].y, 0.0);
-    if (kind[v.idx()] == 2) M.boundary[v].t = slide[v.idx()].t;
+    if (kind[v.idx()] == 2) M.boundary[v].t = slide(v.idx()).t;
   }
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;

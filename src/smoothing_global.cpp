@@ -164,11 +164,30 @@ struct Lbfgs {
     }
     for (double& x : d) x = -x;
   }
-  void update(std::vector<double> s, std::vector<double> y) {
-    const double sy = dotv(s, y);
-    if (!(sy > 1e-12 * std::sqrt(dotv(s, s) * dotv(y, y)))) return; // keeps H positive definite
-    mem.push_back({std::move(s), std::move(y), 1.0 / sy});
-    if (mem.size() > m) mem.pop_front();
+  // The pair s = zn - z, y = gn - g. Its dot products are summed as dotv sums them, before the
+  // pair is stored, so that a full memory hands its oldest pair's vectors on to the new one (one
+  // pair less at the peak: 32 MB at 10^6 elements) instead of making two more.
+  void update(const std::vector<double>& zn, const std::vector<double>& z, const std::vector<double>& gn,
+              const std::vector<double>& g) {
+    const std::size_t n = z.size();
+    double sy = 0, ss = 0, yy = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double sj = zn[j] - z[j], yj = gn[j] - g[j];
+      sy += sj * yj;
+      ss += sj * sj;
+      yy += yj * yj;
+    }
+    if (!(sy > 1e-12 * std::sqrt(ss * yy))) return; // keeps H positive definite
+    Pair p;
+    if (mem.size() >= m) {
+      p = std::move(mem.front());
+      mem.pop_front();
+    }
+    p.s.resize(n);
+    p.y.resize(n);
+    for (std::size_t j = 0; j < n; ++j) { p.s[j] = zn[j] - z[j]; p.y[j] = gn[j] - g[j]; }
+    p.rho = 1.0 / sy;
+    mem.push_back(std::move(p));
   }
 };
 
@@ -230,9 +249,7 @@ Global_result smooth_global(Global_problem& P, int max_iterations, double rel_to
       accepted = Fn <= F + 1e-4 * alpha * gd && valid(S, above, shape0);
     }
     if (!accepted) break;
-    std::vector<double> s(S.nvar), y(S.nvar);
-    for (int j = 0; j < S.nvar; ++j) { s[j] = zn[j] - z[j]; y[j] = gn[j] - g[j]; }
-    L.update(std::move(s), std::move(y));
+    L.update(zn, z, gn, g);
     std::swap(z, zn);
     std::swap(g, gn);
     F = Fn;
