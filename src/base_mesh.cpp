@@ -262,7 +262,7 @@ Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
   release(T.pos); release(T.logical); release(T.bparam);
   auto xy_of = [&](int g) { const Point_3& p = m.point(Vertex_index(g)); return Vec2{p.x(), p.y()}; };
   {
-  detail::Quad_builder builder(m, next, 2 * (static_cast<std::size_t>(next) + N * T.quads.size() + 1));
+  detail::Quad_builder builder(m, next, 2 * (static_cast<std::size_t>(next) + nf + 1), nf); // the reserved bounds
   for (int i = 0; i < N; ++i) {
     const int k = section.indices[i];
     for (const auto& q : T.quads) {
