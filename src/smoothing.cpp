@@ -18,6 +18,57 @@ using detail::node_smoothing::Local;
 using detail::node_smoothing::Node_faces;
 using detail::node_smoothing::inf;
 
+// The relative index (0 node, 1 P1, 2 P2, 3 P3) of the first largest of v (relative order) in
+// the face's own corner order, as Node_faces::gradient picks it.
+int first_largest_in_face_order(const double v[4], int kv) {
+  int best = 0;
+  double m = -1;
+  for (int k = 0; k < 4; ++k) {
+    const double c = v[(k - kv + 4) % 4];
+    if (c > m) { m = c; best = k; }
+  }
+  return (best - kv + 4) % 4;
+}
+
+// Node_faces::gradient for the paper's objective (power 1, f_O alone), the same doubles with
+// fewer instructions: the active corner is the only one equal to the largest value (then the
+// order does not matter); only ties, or no value above -1 (all NaN), take the face-order search.
+// The objective's term, max(0, values) there, is max(m, 0) (NaN values are skipped by both).
+template <bool with_objective>
+Vec2 gradient_fo(const Node_faces& NF, const Vec2& x, double* objective) {
+  Vec2 g{0, 0};
+  double s = 0;
+  for (int i = 0; i < NF.n; ++i) {
+    const Node_faces::Face& F = NF.f[i];
+    const Node_faces::Corners C = NF.corners(F, x);
+    const double v[4] = {C.c0, C.c1, F.opp, C.c3};
+    double m = -1;
+    for (double c : v) if (c > m) m = c;
+    if (with_objective) s += m > 0 ? m : 0.0;
+    const int ties = (v[0] == m) + (v[1] == m) + (v[2] == m) + (v[3] == m);
+    const int r = ties != 1 ? first_largest_in_face_order(v, F.kv) : v[0] == m ? 0 : v[1] == m ? 1 : v[2] == m ? 2 : 3;
+    Vec2 fa, fb;
+    if (r == 0 && C.J0 > 0) {
+      NF.corner_gradient(C.u, C.w, C.uu, C.ww, C.g12_0, C.J0, 1.0, &fa, &fb);
+      g += -(fa + fb);
+    } else if (r == 1 && C.J1 > 0) {
+      NF.corner_gradient(F.A1, C.bu, F.A1A1, C.uu, C.g12_1, C.J1, 1.0, nullptr, &fb);
+      g += fb;
+    } else if (r == 3 && C.J3 > 0) {
+      NF.corner_gradient(C.aw, F.B3, C.ww, F.B3B3, C.g12_3, C.J3, 1.0, &fa, nullptr);
+      g += fa;
+    }
+  }
+  if (with_objective) *objective = s / NF.n;
+  return g / NF.n;
+}
+
+// NF.gradient(x, objective), by gradient_fo for the paper's objective.
+Vec2 node_gradient(const Node_faces& NF, const Vec2& x, double* objective = nullptr) {
+  if (NF.corner_sum || NF.power != 1) return NF.gradient(x, objective);
+  return objective ? gradient_fo<true>(NF, x, objective) : gradient_fo<false>(NF, x, nullptr);
+}
+
 } // namespace
 
 double relaxation(const Smoothing_options& o) {
@@ -65,7 +116,10 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     curves.push_back(section.curve(tooth, static_cast<Boundary_curve>(curve)));
     return static_cast<int>(curves.size()) - 1;
   };
-  std::vector<Slide> slide(nv);
+  // Only the sliding nodes (on the boundary) have a Slide: slide_at gives its index.
+  std::vector<Slide> slides;
+  std::vector<int> slide_at(nv, -1);
+  auto slide = [&](std::size_t v) -> Slide& { return slides[slide_at[v]]; };
   std::vector<char> kind(nv, 0); // 0 fixed, 1 free, 2 sliding
   for (Vertex_index v : m.vertices()) {
     if (o.is_constrained && o.is_constrained(v.idx())) continue; // the caller's constrained vertices stay
@@ -86,7 +140,8 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       if (tn < b.t) lo = std::max(lo, tn); else hi = std::min(hi, tn);
     }
     if (!ok || lo < 0 || hi > 1) continue;
-    slide[v.idx()] = {b.curve, b.tooth, b.t, lo, hi, curve_slot(b.tooth, b.curve)};
+    slide_at[v.idx()] = static_cast<int>(slides.size());
+    slides.push_back({b.curve, b.tooth, b.t, lo, hi, curve_slot(b.tooth, b.curve)});
     kind[v.idx()] = 2;
     ++rep.sliding_nodes;
   }
@@ -111,12 +166,12 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
     if (o.boundary != Boundary_motion::slide) return;
     for (Vertex_index v : m.vertices()) {
       if (kind[v.idx()] != 2) continue;
-      Slide& s = slide[v.idx()];
+      Slide& s = slide(v.idx());
       s.lo = 0; s.hi = 1;
       for (auto h : CGAL::halfedges_around_target(m.halfedge(v), m)) {
         if (!m.is_border(m.edge(h))) continue;
         const std::size_t w = m.source(h).idx();
-        const double tn = kind[w] == 2 ? slide[w].t : M.boundary[m.source(h)].t;
+        const double tn = kind[w] == 2 ? slide(w).t : M.boundary[m.source(h)].t;
         if (M.boundary[m.source(h)].curve != s.curve && kind[w] != 2) continue;
         if (tn < s.t) s.lo = std::max(s.lo, tn); else s.hi = std::min(s.hi, tn);
       }
@@ -146,13 +201,13 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
       // Free nodes: the gradient at x comes with the objective there (needed first).
       double f0;
       Vec2 G{0, 0};
-      if (kind[vi] == 1) G = NF.gradient(x, &f0); else f0 = NF.objective(x);
+      if (kind[vi] == 1) G = node_gradient(NF, x, &f0); else f0 = NF.objective(x);
       if (!(f0 > 0) || !std::isfinite(f0)) continue;
       if (kind[vi] == 1) {
         if (!(norm(G) * h > 1e-14 * f0)) continue; // stationary
         // Hessian by forward differences of the analytic gradient, symmetrized.
         const double e = 1e-7 * h;
-        const Vec2 gx = NF.gradient(x + Vec2{e, 0}), gy = NF.gradient(x + Vec2{0, e});
+        const Vec2 gx = node_gradient(NF, x + Vec2{e, 0}), gy = node_gradient(NF, x + Vec2{0, e});
         double a = (gx.x - G.x) / e, d = (gy.y - G.y) / e;
         double b = 0.5 * ((gx.y - G.y) + (gy.x - G.x)) / e;
         // Positive definite: clamp the eigenvalues of [[a b][b d]].
@@ -177,12 +232,12 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
           }
         }
       } else {
-        Slide& s = slide[vi];
+        Slide& s = slide(vi);
         const Curve& c = curves[s.slot];
         const double length = c.length();
         auto at = [&](double t) { return c.point(t); };
         // One sample gives the point and the tangent (the same values as point(t), tangent(t)).
-        auto dfdt = [&](double t) { const Curve_sample cs = c.sample(t); return dot(NF.gradient(cs.point), cs.tangent) * length; };
+        auto dfdt = [&](double t) { const Curve_sample cs = c.sample(t); return dot(node_gradient(NF, cs.point), cs.tangent) * length; };
         const double dt = 1e-6 * (s.hi - s.lo);
         const double g = dfdt(s.t);
         const double hh = (dfdt(std::min(s.hi, s.t + dt)) - dfdt(std::max(s.lo, s.t - dt))) / (2 * dt);
@@ -216,6 +271,11 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   // The global phase (power >= 2; sweeps = 0 still means no smoothing): L-BFGS over the free
   // nodes whose neighbourhood moved in the last sweep; the others are at their local optimum.
   if (o.power >= 2 && o.global_steps > 0 && o.sweeps > 0) {
+    // The sweeps' node-to-face lists are not needed any more: their memory goes before the
+    // global phase's (its peak is the command's at 10^6 elements).
+    std::vector<int>().swap(adj);
+    std::vector<int>().swap(count);
+    std::vector<char>().swap(moved);
     detail::Global_problem gp{faces, pos, std::vector<char>(nv, 0), o.power};
     for (std::size_t v = 0; v < nv; ++v) gp.moves[v] = kind[v] == 1 && dirty[v];
     const detail::Global_result gr = detail::smooth_global(gp, o.global_steps, o.global_tolerance);
@@ -228,7 +288,7 @@ Smoothing_report smooth_oddy(Mesh& m, const Section& section, const Smoothing_op
   for (Vertex_index v : m.vertices()) {
     if (!kind[v.idx()]) continue;
     m.point(v) = Point_3(pos[v.idx()].x, pos[v.idx()].y, 0.0);
-    if (kind[v.idx()] == 2) M.boundary[v].t = slide[v.idx()].t;
+    if (kind[v.idx()] == 2) M.boundary[v].t = slide(v.idx()).t;
   }
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
