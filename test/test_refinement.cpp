@@ -7,6 +7,7 @@
 #include "gearquad/error.h"
 #include "gearquad/mesh_checks.h"
 #include "gearquad/pipeline.h"
+#include "gearquad/quality.h"
 #include "gearquad/refinement.h"
 
 #include <fstream>
@@ -253,9 +254,10 @@ TEST_CASE("auto areas: Table 3 rows at Q, T and C for every tooth in contact", "
 // left a template-1 piece non-convex (no smoothing involved).
 TEST_CASE("refinement: template centres keep every piece valid on the undercut reproducers", "[refinement]") {
   // refine_inverts_2 no longer needs the repair since the seeding divides a too short IIb curve
-  // uniformly (its base mesh changed); it stays as a validity case.
+  // uniformly (its base mesh changed), refine_inverts_1 since a frontier there takes its other
+  // colouring (transitions.cpp: it crowds fewer nodes); both stay as validity cases.
   const std::pair<const char*, bool> cases[] = {
-      {"refine_inverts_1.toml", true}, {"refine_inverts_2.toml", false}, {"refine_inverts_3.toml", true}};
+      {"refine_inverts_1.toml", false}, {"refine_inverts_2.toml", false}, {"refine_inverts_3.toml", true}};
   for (const auto& [name, needs_repair] : cases) {
     INFO(name);
     const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/quality/" + name);
@@ -369,4 +371,23 @@ TEST_CASE("refinement: stretched elements are halved across their long edges ins
   const Mesh_run run = refine_reproducer("stretched_halves_s9_d463.toml");
   check_floor(run);
   CHECK(run.refined->report.halves > 0);
+}
+
+// Template 1 joins its centre to the corner across from its active one: one element more there.
+// Where that corner is Q13 (six patches meet: six elements) the first colouring of a frontier put
+// two templates' centres at it on three of bench/quality.py's teeth, and after the smoothing each
+// mesh's worst element was there (f_O 4.82, 4.61, 4.48). The other colouring is now taken where
+// it crowds fewer nodes and its template pieces are better before smoothing (3.18, 3.22, 2.60);
+// the paper's example keeps its colouring (there the other one was worse: 2.13 -> 3.22).
+TEST_CASE("refinement: template 1 does not crowd Q13 where the other colouring of the frontier avoids it", "[refinement]") {
+  const std::pair<const char*, double> cases[] = {
+      {"asymmetric.toml", 3.3}, {"quality/shifted_pinion.toml", 3.3}, {"profiles/tip_relief.toml", 2.7}};
+  for (const auto& [name, most] : cases) {
+    INFO(name);
+    const Mesh_run run = run_mesh(read_job(std::string(GEARQUAD_DATA_DIR) + "/" + name), Run_options{});
+    REQUIRE(run.refined);
+    const Quality_summary q = summarize_quality(mesh_quads(run.mesh()));
+    CHECK(q.inverted == 0);
+    CHECK(q.oddy_max < most);
+  }
 }

@@ -2,7 +2,9 @@
 // (paper §3.2). For each frontier Gamma_lvl, from the coarsest up:
 //   frontier      the edges of depth-lvl leaves with finer leaves across (split edges), and the
 //                 graph of their end nodes;
-//   activation    transition nodes alternately active along Gamma (a BFS 2-colouring);
+//   activation    transition nodes alternately active along Gamma (a BFS 2-colouring; of each
+//                 frontier's two, the other where the first joins template centres to crowded
+//                 nodes such as Q13 and the other's pieces are better);
 //   transitions   the edges at each active corner split (coarser sides left to the closure);
 //   closure       any leaf whose split edges fit neither template gets more split edges; a split
 //                 that would put a node inside a coarser leaf's edge marks that leaf a conflict;
@@ -16,6 +18,7 @@
 // further pass.
 #include "detail/refiner.h"
 #include "gearquad/error.h"
+#include "gearquad/quality.h"
 
 #include <algorithm>
 #include <deque>
@@ -51,10 +54,36 @@ public:
     gadj_.clear();
     std::vector<int> touched = frontier(L);
     if (split_.size() == 0) return;
-    activate();
-    transitions(L, touched);
-    closure(touched);
-    choose(L);
+    if (!activate(L)) {
+      transitions(L, touched);
+      closure(touched);
+      choose(L);
+      return;
+    }
+    // Some frontier's other colouring crowds fewer nodes: both colourings are tried, and the
+    // other one kept only if it makes no more conflicts and its template pieces (centres at the
+    // patch map's points, before smoothing) have a smaller f_O sum. Crowding alone was measured
+    // worse on the paper's example (Q13 of its middle tooth: f_O max 2.13 -> 3.22 after smoothing).
+    const Key_map split0 = split_, halved0 = halved_;
+    const std::size_t conflicts0 = conflicts_.size(), upgrades0 = upgrades_;
+    auto attempt = [&](bool flipped, double& score) {
+      split_ = split0;
+      halved_ = halved0;
+      for (std::size_t i = conflicts0; i < conflicts_.size(); ++i) in_conflict_[conflicts_[i]] = 0;
+      conflicts_.resize(conflicts0);
+      upgrades_ = upgrades0;
+      colour(flipped);
+      std::vector<int> t = touched;
+      transitions(L, t);
+      closure(t);
+      choose(L);
+      score = pieces_oddy(L);
+      return conflicts_.size() - conflicts0;
+    };
+    double s_flip = 0, s_first = 0;
+    const std::size_t c_flip = attempt(true, s_flip);
+    const std::size_t c_first = attempt(false, s_first);
+    if (c_flip <= c_first && s_flip < s_first) attempt(true, s_flip);
   }
 
 private:
@@ -73,6 +102,10 @@ private:
   // Across-edge relations only where a decision needs them (transition candidates), memoized.
   Key_map across_memo_{1024};
   std::vector<std::array<Across, 4>> across_store_;
+  Key_map crowding_memo_{256}; // node key -> crowding of a template 1 joined to it
+  std::vector<int> touch_;
+  std::vector<int> col_;        // the first colouring per graph node (1: active)
+  std::vector<char> flip_;      // per graph node: its frontier's other colouring crowds fewer nodes
 
   const std::array<Across, 4>& across(int ci) {
     const auto ins = across_memo_.insert(static_cast<Key>(ci), static_cast<int>(across_store_.size()));
@@ -153,25 +186,84 @@ private:
     return touched;
   }
 
-  // Alternate activation: BFS 2-colouring in key order (deterministic).
-  void activate() {
+  // How much a template 1 at `corner` of leaf ci crowds the node across from it, to which its
+  // centre is joined (one element more there): 0 up to one element beyond a regular node's
+  // count (4 inside, 2 on the boundary), then one per element more. A node where six patches
+  // meet (Q13) or a boundary node with several elements is where the worst template-1 pieces
+  // of bench/quality.py were (data/asymmetric.toml 4.82, shifted pinion 4.61, tip relief 4.48,
+  // all at Q13).
+  int crowding(int ci, int corner) {
+    const Cell& c = r_.cells[ci];
+    const int k = (corner + 2) % 4;
+    const Key b = r_.corner_key(c, k);
+    if (const int* v = crowding_memo_.find(b)) return *v;
+    std::array<std::uint32_t, 4> U, V;
+    r_.corners(c, U, V);
+    r_.leaves_touching(c.face, U[k], V[k], touch_);
+    const int kind = static_cast<int>(b >> 62);
+    const Key idx = b & ((Key(1) << 62) - 1);
+    const bool border = kind == 0   ? r_.input.is_border(Vertex_index(static_cast<Mesh::size_type>(idx)))
+                        : kind == 1 ? r_.input.is_border(Edge_index(static_cast<Mesh::size_type>(idx >> 21)))
+                                    : false;
+    const int v = std::max(0, static_cast<int>(touch_.size()) - (border ? 2 : 4) - 1);
+    crowding_memo_.insert(b, v);
+    return v;
+  }
+
+  // Alternate activation: BFS 2-colouring in key order (deterministic). Each connected frontier
+  // has two colourings; the other one is taken where its templates 1 crowd fewer nodes
+  // (crowding), so that on most frontiers (no crowded node near) the colouring is the first.
+  bool activate(const std::vector<int>& L) {
     std::vector<int> order(gkey_.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     std::sort(order.begin(), order.end(), [&](int x, int y) { return gkey_[x] < gkey_[y]; });
-    std::vector<int> col(gkey_.size(), -1);
+    std::vector<int> col(gkey_.size(), -1), comp(gkey_.size(), -1);
+    int ncomp = 0;
     for (int s0 : order) {
       if (col[s0] >= 0) continue;
       std::deque<int> q{s0};
       col[s0] = 1;
+      comp[s0] = ncomp;
       while (!q.empty()) {
         const int x = q.front();
         q.pop_front();
         auto nb = gadj_[x];
         std::sort(nb.begin(), nb.end(), [&](int u, int w) { return gkey_[u] < gkey_[w]; });
-        for (int y : nb) if (col[y] < 0) { col[y] = 1 - col[x]; q.push_back(y); }
+        for (int y : nb) if (col[y] < 0) { col[y] = 1 - col[x]; comp[y] = ncomp; q.push_back(y); }
       }
+      ++ncomp;
     }
-    for (std::size_t i = 0; i < gkey_.size(); ++i) colour_.insert(gkey_[i], col[i]);
+    // Crowding of each colouring per frontier: the transition leaves at its nodes of each colour.
+    std::vector<std::array<long, 2>> cost(ncomp, {0, 0});
+    for (int ci : L)
+      for (int k = 0; k < 4; ++k) {
+        const int* g = gindex_.find(r_.corner_key(r_.cells[ci], k));
+        if (g) cost[comp[*g]][col[*g]] += crowding(ci, k);
+      }
+    col_ = std::move(col);
+    flip_.assign(gkey_.size(), 0);
+    bool any = false;
+    for (std::size_t i = 0; i < gkey_.size(); ++i) {
+      flip_[i] = cost[comp[i]][0] < cost[comp[i]][1];
+      any = any || flip_[i];
+    }
+    colour(false);
+    return any;
+  }
+  // The first colouring, or with the frontiers that crowd fewer nodes the other way flipped.
+  void colour(bool flipped) {
+    colour_.clear();
+    for (std::size_t i = 0; i < gkey_.size(); ++i) colour_.insert(gkey_[i], flipped && flip_[i] ? 1 - col_[i] : col_[i]);
+  }
+  // The f_O sum of the template pieces chosen for L (centres at the patch map's points).
+  double pieces_oddy(const std::vector<int>& L) {
+    double s = 0;
+    for (int ci : L) {
+      if (choice_[ci].kind == 0) continue;
+      const Template_pieces T = template_pieces(r_, ci, choice_[ci]);
+      for (int p = 0; p < T.count; ++p) s += std::min(quad_oddy(T.q[p]), 1e6);
+    }
+    return s;
   }
 
   // Transition elements: depth-lvl leaves with a corner on Gamma; split the edges at their
