@@ -376,12 +376,12 @@ TEST_CASE("refinement: stretched elements are halved across their long edges ins
 // Template 1 joins its centre to the corner across from its active one: one element more there.
 // Where that corner is Q13 (six patches meet: six elements) the first colouring of a frontier put
 // two templates' centres at it on three of bench/quality.py's teeth, and after the smoothing each
-// mesh's worst element was there (f_O 4.82, 4.61, 4.48). The other colouring is now taken where
-// it crowds fewer nodes and its template pieces are better before smoothing (3.18, 3.22, 2.60);
-// the paper's example keeps its colouring (there the other one was worse: 2.13 -> 3.22).
+// mesh's worst element was there (f_O 4.82, 4.61, 4.48). The other colouring of a frontier is now
+// taken where it crowds fewer nodes and its template pieces are better before smoothing (3.18,
+// 3.22, 1.80); the paper's example keeps its colouring (there the other one was worse: 2.13 -> 3.22).
 TEST_CASE("refinement: template 1 does not crowd Q13 where the other colouring of the frontier avoids it", "[refinement]") {
   const std::pair<const char*, double> cases[] = {
-      {"asymmetric.toml", 3.3}, {"quality/shifted_pinion.toml", 3.3}, {"profiles/tip_relief.toml", 2.7}};
+      {"asymmetric.toml", 3.3}, {"quality/shifted_pinion.toml", 3.3}, {"profiles/tip_relief.toml", 2.0}};
   for (const auto& [name, most] : cases) {
     INFO(name);
     const Mesh_run run = run_mesh(read_job(std::string(GEARQUAD_DATA_DIR) + "/" + name), Run_options{});

@@ -3,8 +3,8 @@
 //   frontier      the edges of depth-lvl leaves with finer leaves across (split edges), and the
 //                 graph of their end nodes;
 //   activation    transition nodes alternately active along Gamma (a BFS 2-colouring; of each
-//                 frontier's two, the other where the first joins template centres to crowded
-//                 nodes such as Q13 and the other's pieces are better);
+//                 frontier's two, the other where the first joins more template-1 centres to
+//                 crowded nodes such as Q13 and the other's pieces are better);
 //   transitions   the edges at each active corner split (coarser sides left to the closure);
 //   closure       any leaf whose split edges fit neither template gets more split edges; a split
 //                 that would put a node inside a coarser leaf's edge marks that leaf a conflict;
@@ -60,13 +60,14 @@ public:
       choose(L);
       return;
     }
-    // Some frontier's other colouring crowds fewer nodes: both colourings are tried, and the
-    // other one kept only if it makes no more conflicts and its template pieces (centres at the
-    // patch map's points, before smoothing) have a smaller f_O sum. Crowding alone was measured
-    // worse on the paper's example (Q13 of its middle tooth: f_O max 2.13 -> 3.22 after smoothing).
+    // Some frontier's other colouring crowds fewer nodes: it is tried, and kept only if it makes no
+    // more conflicts and the template pieces of L (centres at the patch map's points, before
+    // smoothing) have a smaller f_O sum. Crowding alone was measured worse on the paper's example
+    // (Q13 of its middle tooth: f_O max 2.13 -> 3.22 after smoothing); all such frontiers flipped
+    // or none, worse on the tip-relief tooth (2.60 against 1.80 one at a time).
     const Key_map split0 = split_, halved0 = halved_;
     const std::size_t conflicts0 = conflicts_.size(), upgrades0 = upgrades_;
-    auto attempt = [&](bool flipped, double& score) {
+    auto attempt = [&](const std::vector<char>& flipped, double& score) {
       split_ = split0;
       halved_ = halved0;
       for (std::size_t i = conflicts0; i < conflicts_.size(); ++i) in_conflict_[conflicts_[i]] = 0;
@@ -80,10 +81,20 @@ public:
       score = pieces_oddy(L);
       return conflicts_.size() - conflicts0;
     };
-    double s_flip = 0, s_first = 0;
-    const std::size_t c_flip = attempt(true, s_flip);
-    const std::size_t c_first = attempt(false, s_first);
-    if (c_flip <= c_first && s_flip < s_first) attempt(true, s_flip);
+    // One frontier at a time (in order), each flip kept when it is better with those kept so far.
+    std::vector<char> kept(wants_.size(), 0);
+    double s_best = 0;
+    std::size_t c_best = attempt(kept, s_best);
+    bool last_kept = false;
+    for (std::size_t c = 0; c < wants_.size(); ++c) {
+      if (!wants_[c]) continue;
+      kept[c] = 1;
+      double s = 0;
+      const std::size_t n = attempt(kept, s);
+      last_kept = n <= c_best && s < s_best;
+      if (last_kept) { c_best = n; s_best = s; } else kept[c] = 0;
+    }
+    if (!last_kept) attempt(kept, s_best); // the state of the colouring kept
   }
 
 private:
@@ -105,7 +116,8 @@ private:
   Key_map crowding_memo_{256}; // node key -> crowding of a template 1 joined to it
   std::vector<int> touch_;
   std::vector<int> col_;        // the first colouring per graph node (1: active)
-  std::vector<char> flip_;      // per graph node: its frontier's other colouring crowds fewer nodes
+  std::vector<int> comp_;       // the frontier (connected component) of each graph node
+  std::vector<char> wants_;     // per frontier: its other colouring crowds fewer nodes
 
   const std::array<Across, 4>& across(int ci) {
     const auto ins = across_memo_.insert(static_cast<Key>(ci), static_cast<int>(across_store_.size()));
@@ -241,19 +253,20 @@ private:
         if (g) cost[comp[*g]][col[*g]] += crowding(ci, k);
       }
     col_ = std::move(col);
-    flip_.assign(gkey_.size(), 0);
+    comp_ = std::move(comp);
+    wants_.assign(ncomp, 0);
     bool any = false;
-    for (std::size_t i = 0; i < gkey_.size(); ++i) {
-      flip_[i] = cost[comp[i]][0] < cost[comp[i]][1];
-      any = any || flip_[i];
+    for (int c = 0; c < ncomp; ++c) {
+      wants_[c] = cost[c][0] < cost[c][1];
+      any = any || wants_[c];
     }
-    colour(false);
+    colour(std::vector<char>(ncomp, 0));
     return any;
   }
-  // The first colouring, or with the frontiers that crowd fewer nodes the other way flipped.
-  void colour(bool flipped) {
+  // The first colouring, with the frontiers marked in `flipped` the other way.
+  void colour(const std::vector<char>& flipped) {
     colour_.clear();
-    for (std::size_t i = 0; i < gkey_.size(); ++i) colour_.insert(gkey_[i], flipped && flip_[i] ? 1 - col_[i] : col_[i]);
+    for (std::size_t i = 0; i < gkey_.size(); ++i) colour_.insert(gkey_[i], flipped[comp_[i]] ? 1 - col_[i] : col_[i]);
   }
   // The f_O sum of the template pieces chosen for L (centres at the patch map's points).
   double pieces_oddy(const std::vector<int>& L) {
