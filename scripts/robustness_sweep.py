@@ -463,6 +463,33 @@ def check_vtu(path, loops_expected, report=None):
     return None, facts
 
 
+def check_deck_surfaces(deck):
+    """None, or what is wrong with the deck's contact pairs: each *CONTACT PAIR names two surfaces
+    defined by *SURFACE with at least one face (a missing one fails in ccx, 'surface not defined')."""
+    faces, name, pairs, lines = {}, None, [], deck.splitlines()
+    for i, line in enumerate(lines):
+        up = line.upper()
+        if up.startswith("*SURFACE,"):
+            m = re.search(r"NAME=([^,\s]+)", line, re.I)
+            name = m.group(1).upper() if m else None
+            if name:
+                faces.setdefault(name, 0)
+            continue
+        if up.startswith("*CONTACT PAIR") and i + 1 < len(lines):
+            pairs.append([x.strip().upper() for x in lines[i + 1].split(",")])
+        if line.startswith("*"):
+            name = None
+        elif name and line.strip():
+            faces[name] += 1
+    if not pairs:
+        return "model.inp has no *CONTACT PAIR"
+    for p in pairs:
+        for surf in p[:2]:
+            if faces.get(surf, 0) == 0:
+                return f"model.inp: *CONTACT PAIR {', '.join(p[:2])}: surface {surf} is " + ("empty" if surf in faces else "not defined")
+    return None
+
+
 # ----------------------------------------------------------------------------------------------
 # Running and classifying
 
@@ -657,8 +684,12 @@ def run_design(args, d, g, command, work, cli=None):
         elements += facts["elements"]
     if command == "model":
         with open(os.path.join(out, "model.inp"), "rb") as f:
-            if re.search(rb"(?i)\b(nan|inf)\b", f.read()):
-                return dict(res, cls="defect", kind="bad_mesh", note="model.inp holds nan/inf")
+            deck = f.read()
+        if re.search(rb"(?i)\b(nan|inf)\b", deck):
+            return dict(res, cls="defect", kind="bad_mesh", note="model.inp holds nan/inf")
+        prob = check_deck_surfaces(deck.decode("ascii", "replace"))
+        if prob:
+            return dict(res, cls="defect", kind="bad_deck", note=prob)
     # Both teeth and the pair's contact at the pitch point are made for every run of a pair job.
     bad, _, pbad, _ = expectations(d)
     relevant = bad[0] | bad[1] | pbad[0] | pbad[1]

@@ -104,7 +104,7 @@ Contact_result contacts_in_sections(const Section& s1, const Section& s2, const 
     throw Error("at this position gear 1's tooth " + std::to_string(p.tooth1) + " touches gear 2's tooth " + std::to_string(p.tooth2) +
                 " (tooth 0 is the tooth on the +y axis; the contact analysis' pairs carry the load), but gear " +
                 (gear1_misses ? "1" : "2") + "'s section of " + held_teeth(s) + " does not hold tooth " + std::to_string(k) +
-                ": give [section] teeth = " + std::to_string(need) + " or more, or a position where tooth 0 meshes ([refinement] rotation)");
+                ": give [section] teeth = " + std::to_string(need) + " or more");
   }
   return r;
 }

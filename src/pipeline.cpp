@@ -295,10 +295,13 @@ void contacts_in_sections(Model_position& m, const std::array<Base_mesh, 2>& bas
   try {
     m.contact = contacts_in_sections(base[0].section, base[1].section, m.contact);
   } catch (const Error& e) {
+    bool tooth0 = false; // tooth 0's own pair touches too: only more teeth hold the load path
+    for (const Contact_point& p : m.contact.contacts) tooth0 = tooth0 || (p.tooth1 == 0 && p.tooth2 == 0);
+    if (tooth0) throw;
     const Side_analysis& d = m.pair.side[drive_side];
-    char range[96];
-    std::snprintf(range, sizeof range, "; tooth 0 meshes for gear-1 rotations from %.6g to %.6g deg", d.contact_start_rotation1 * 180.0 / pi,
-                  d.contact_end_rotation1 * 180.0 / pi);
+    char range[160];
+    std::snprintf(range, sizeof range, ", or a position where tooth 0 meshes ([refinement] rotation, gear-1 rotations from %.6g to %.6g deg)",
+                  d.contact_start_rotation1 * 180.0 / pi, d.contact_end_rotation1 * 180.0 / pi);
     throw Error(e.what() + std::string(range));
   }
   for (std::size_t i = 0; i < m.pair.contacts.size(); ++i) m.pair.contacts[i].point = m.contact.contacts[i];

@@ -389,7 +389,7 @@ TEST_CASE("fe model: a touching pair outside the sections is refused with the te
       job.section_teeth = n;
       CHECK_THROWS_WITH(make_pair_model(job, o), Catch::Contains("gear 1's tooth -1 touches gear 2's tooth 1") &&
                                                      Catch::Contains("does not hold tooth -1: give [section] teeth = 3 or more") &&
-                                                     Catch::Contains("tooth 0 meshes for gear-1 rotations from"));
+                                                     Catch::Contains("or a position where tooth 0 meshes ([refinement] rotation, gear-1 rotations from"));
     }
   job.section_teeth = 3;
   const Fe_model m = make_pair_model(job, o);
