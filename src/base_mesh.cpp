@@ -179,6 +179,7 @@ Gear_model make_gear_model(const Section& section, const Seeding_options& option
     report->seconds_decomposition = t_decomposition;
     report->seconds_seeding = since(t0);
     for (int c = 1; c <= 23; ++c) report->divisions[c] = out.seeds.n(c);
+    report->nseg = options.explicit_divisions ? 0 : options.nseg;
   }
   return out;
 }
@@ -269,7 +270,7 @@ Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
       const auto& g = gid[i];
       const std::array<Vec2, 4> pts{xy_of(g[q.v[0]]), xy_of(g[q.v[1]]), xy_of(g[q.v[2]]), xy_of(g[q.v[3]])};
       if (!quad_is_positive(pts))
-        throw Error(std::string("patch ") + patch_letter[q.patch] + " of tooth " + std::to_string(k) +
+        throw Patch_fold_error(std::string("patch ") + patch_letter[q.patch] + " of tooth " + std::to_string(k) +
                     " folds: an element near (" + std::to_string(pts[0].x) + ", " + std::to_string(pts[0].y) +
                     ") has a non-positive corner Jacobian; " + section.tooth.description +
                     ". Try another nseg or explicit divisions");

@@ -169,18 +169,44 @@ void report(const Stage_progress& progress, const char* name, double seconds, co
 
 } // namespace
 
+// Where the counts of an nseg fold a patch (one element across a curved patch at nseg 1), the
+// next finer nseg, at most twice, with a warning; explicit divisions are the user's own.
+constexpr int fold_retries = 2;
+
 Base_mesh run_base_mesh(const Job& job, const Tooth& tooth, const Run_options& o) {
   Seeding_options seeding = job.seeding;
   if (o.nseg > 0) { seeding.nseg = o.nseg; seeding.explicit_divisions = false; }
+  Section section;
   try {
-    if (o.progress) o.progress("base mesh", -1.0, "");
-    Base_mesh base = make_base_mesh(make_section(tooth, o.teeth > 0 ? o.teeth : job.section_teeth), seeding);
-    const Base_mesh_report& br = base.report;
-    report(o.progress, "base mesh", br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing,
-           std::to_string(br.elements) + " elements");
-    return base;
+    section = make_section(tooth, o.teeth > 0 ? o.teeth : job.section_teeth);
   } catch (const Error& e) {
     rethrow_for(tooth, e);
+  }
+  const int asked = seeding.nseg;
+  std::string folded; // the fold at the nseg asked
+  for (;;) {
+    try {
+      if (o.progress) o.progress("base mesh", -1.0, "");
+      Base_mesh base = make_base_mesh(section, seeding);
+      const Base_mesh_report& br = base.report;
+      report(o.progress, "base mesh", br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing,
+             std::to_string(br.elements) + " elements");
+      if (seeding.nseg != asked) {
+        const std::string fold = folded.substr(0, folded.find(". Try another nseg")); // its advice taken here
+        base.report.warnings.push_back("nseg " + std::to_string(asked) + " folds the base mesh (" + fold + "); meshed at nseg " +
+                                       std::to_string(seeding.nseg) + " instead");
+      }
+      return base;
+    } catch (const Patch_fold_error& e) {
+      if (seeding.nseg == asked) folded = e.what();
+      if (seeding.explicit_divisions) rethrow_for(tooth, e);
+      if (seeding.nseg == asked + fold_retries) throw Patch_fold_error(folded + "; nseg " + std::to_string(asked + 1) + " to " +
+                                                                    std::to_string(seeding.nseg) + " fold too");
+      ++seeding.nseg;
+    } catch (const Error& e) {
+      if (seeding.nseg == asked) rethrow_for(tooth, e);
+      throw Patch_fold_error(folded + "; nseg " + std::to_string(seeding.nseg) + " fails too: " + e.what());
+    }
   }
 }
 
@@ -410,6 +436,8 @@ Fe_model make_pair_model(const Job& job_in, const Model_options& o, const Stage_
   contacts_in_sections(pos, base);
   add_open_contacts(pos, base, job.centre_distance, o);
   Pair_analysis pair_out = pos.pair;
+  for (int g = 0; g < 2; ++g)
+    for (const std::string& w : base[g].report.warnings) pair_out.warnings.push_back("gear " + std::to_string(g + 1) + ": " + w);
   const std::array<Job, 2> mj = model_contact_jobs(job, base, pos.pair, o, pair_out.warnings);
   // Gear 2 beside gear 1; its errors and reports come after gear 1's, as one after the other.
   const std::optional<Contact_result> contact = pos.contact;

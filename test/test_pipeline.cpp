@@ -126,3 +126,26 @@ TEST_CASE("pipeline: check_mesh from the measured quality equals the full check"
     CHECK(fast.problem == full.problem);
   }
 }
+
+TEST_CASE("pipeline: a base mesh that folds at the nseg asked is made one nseg finer, with a warning", "[pipeline]") {
+  // The small-pinion sweep's z 7 asymmetric pinion (seed 22): at nseg 1 every count is 1, and
+  // patch E's one element turns right at Q11.
+  Job job = read_job(GEARQUAD_DATA_DIR "/../test/robustness/patch_e_folds_nseg1_z7_sp22_d0_mesh2.toml");
+  const Tooth tooth = make_tooth(job, 2);
+  REQUIRE(job.seeding.nseg == 1);
+  CHECK_THROWS_AS(make_base_mesh(make_section(tooth, job.section_teeth), job.seeding), Patch_fold_error);
+  Run_options o;
+  o.gear = 2;
+  const Base_mesh base = run_base_mesh(job, tooth, o);
+  CHECK(base.report.nseg == 2);
+  REQUIRE(base.report.warnings.size() == 1);
+  CHECK_THAT(base.report.warnings[0], Catch::Contains("nseg 1 folds the base mesh (patch E of tooth 0 folds") &&
+                                          Catch::Contains("meshed at nseg 2 instead"));
+  CHECK(check_mesh(base.mesh).inverted == 0);
+  // The whole run (refined, as the sweep ran it) is valid, and a mesh that did not fold has no warning.
+  const Mesh_run run = run_mesh(job, tooth, job_contact(job), o);
+  CHECK(run.base.report.nseg == 2);
+  CHECK(check_mesh(run.mesh()).inverted == 0);
+  o.nseg = 2;
+  CHECK(run_base_mesh(job, tooth, o).report.warnings.empty());
+}

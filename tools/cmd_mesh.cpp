@@ -148,6 +148,7 @@ Meshed mesh_job(const std::string& job_path, Overrides& o, bool no_refine, bool 
   t = P.begin("meshing (base mesh, refinement, smoothing, quality)");
   o.progress = P.stage_callback(); // each stage printed as it ends
   m.run = run_mesh(m.job, o);
+  for (const std::string& w : m.run.base.report.warnings) std::fprintf(stderr, "gearquad: warning: %s\n", w.c_str());
   m.pipeline_s = P.done(t, "pipeline", std::to_string(m.run.mesh().number_of_faces()) + " elements");
   m.use_argyris = method == "argyris";
   m.want_comparison = compare == "argyris";
@@ -247,7 +248,8 @@ nlohmann::ordered_json mesh_report(const Meshed& m, const Checked& c, const std:
   r["divisions"] = div;
   const bool explicit_div = m.job.seeding.explicit_divisions && o.nseg == 0;
   r["seeding"] = explicit_div ? "explicit" : "automatic";
-  if (!explicit_div) r["nseg"] = o.nseg > 0 ? o.nseg : m.job.seeding.nseg;
+  if (!explicit_div) r["nseg"] = bm.report.nseg;
+  if (!bm.report.warnings.empty()) r["warnings"] = bm.report.warnings;
   r["validity"] = {{"conformal", v.conformal}, {"inverted", v.inverted}, {"hanging_nodes", v.hanging_nodes},
                    {"boundary_loops", v.boundary_loops}, {"euler_characteristic", v.euler_characteristic},
                    {"scaled_jacobian_min", shape.scaled_jacobian}, {"scaled_jacobian_floor", scaled_jacobian_floor},

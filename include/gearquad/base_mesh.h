@@ -3,18 +3,33 @@
 //
 // The mesh type and its property maps are described in mesh.h.
 #pragma once
+#include "gearquad/error.h"
 #include "gearquad/mesh.h"
 #include "gearquad/seeds.h"
 #include "gearquad/section.h"
 
 #include <array>
+#include <string>
+#include <vector>
 
 namespace gearquad {
 
 struct Base_mesh_report {
   std::size_t nodes = 0, elements = 0, boundary_edges = 0;
   std::array<int, 24> divisions{}; ///< n1..n23
+  int nseg = 0;                    ///< the seeds' nseg (0 for explicit divisions)
   double seconds_decomposition = 0, seconds_seeding = 0, seconds_meshing = 0;
+  /// What the caller changed to make this mesh (the pipeline's run_base_mesh: a finer nseg where
+  /// the one asked folds a patch); empty when the mesh is what was asked.
+  std::vector<std::string> warnings;
+};
+
+/// Thrown by make_base_mesh when an element of a patch folds: the seeds' counts cannot map that
+/// patch (one element across a curved patch at nseg 1, say). An Error with the same message;
+/// its own type so that a caller can retry with other counts.
+class Patch_fold_error : public Error {
+public:
+  using Error::Error;
 };
 
 /// The geometry model of a section, apart from any mesh (the role gmsh's GModel plays): the
