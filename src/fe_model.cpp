@@ -32,21 +32,33 @@ std::string real(double v) { // every real with a decimal point (CalculiX reads 
 // characters of a number, so "-7.39519908272701e-05" (21) became -7.395 and folded elements.
 // std::to_chars with a precision is printf's "%.*g", digit for digit (both exact), at a fraction
 // of glibc's cost.
-std::string real20(double v) {
+// real20(v) appended to o (no temporary string).
+void put_real20(std::string& o, double v) {
   char b[40];
   for (int digits = 15;; --digits) {
     const auto r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, digits);
     std::size_t n = static_cast<std::size_t>(r.ptr - b);
     if (std::find_first_of(b, r.ptr, ".eEn", ".eEn" + 4) == r.ptr) b[n++] = '.';
-    if (n <= 20 || digits <= 6) return std::string(b, n);
+    if (n <= 20 || digits <= 6) { o.append(b, n); return; }
   }
+}
+std::string real20(double v) {
+  std::string s;
+  put_real20(s, v);
+  return s;
+}
+// std::to_string(n) appended to o (the same digits).
+void put_id(std::string& o, std::size_t n) {
+  char b[24];
+  const auto r = std::to_chars(b, b + sizeof b, n);
+  o.append(b, static_cast<std::size_t>(r.ptr - b));
 }
 
 // Lists of ids, eight per line, as both readers accept.
 void id_lines(std::string& o, const std::vector<std::size_t>& ids) {
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    o += std::to_string(ids[i]);
-    o += (i + 1) % 8 == 0 || i + 1 == ids.size() ? "\n" : ", ";
+    put_id(o, ids[i]);
+    if ((i + 1) % 8 == 0 || i + 1 == ids.size()) o += '\n'; else o.append(", ", 2);
   }
 }
 
@@ -258,6 +270,9 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   const bool ccx = d == Dialect::calculix;
   const Model_numbering num = model_numbering(m, d);
   std::string o;
+  // About 50 bytes a node and 40 an element: grown once or twice instead of a dozen times.
+  o.reserve(4096 + 50 * (m.body[0].mesh.number_of_vertices() + m.body[1].mesh.number_of_vertices()) +
+            40 * (m.body[0].mesh.number_of_faces() + m.body[1].mesh.number_of_faces()));
   o += "*HEADING\n";
   o += "gearquad: spur gear pair, plane strain CPE4, units mm N MPa; " + std::string(ccx ? "CalculiX" : "Abaqus") +
        " dialect; method " + m.options.method + "; contact LINEAR penalty " + real(m.options.penalty) + " MPa/mm\n";
@@ -266,8 +281,14 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   o += "*NODE, NSET=NALL\n";
   for (int b = 0; b < 2; ++b) {
     const Mesh& mesh = m.body[b].mesh;
-    for (Vertex_index v : mesh.vertices())
-      o += std::to_string(node_id[b][v.idx()]) + ", " + real20(mesh.point(v).x()) + ", " + real20(mesh.point(v).y()) + "\n";
+    for (Vertex_index v : mesh.vertices()) {
+      put_id(o, node_id[b][v.idx()]);
+      o.append(", ", 2);
+      put_real20(o, mesh.point(v).x());
+      o.append(", ", 2);
+      put_real20(o, mesh.point(v).y());
+      o += '\n';
+    }
   }
   const Vec2 c1 = m.body[0].pose.centre, c2 = m.body[1].pose.centre;
   auto ref_line = [&](std::size_t id, Vec2 c) {
@@ -286,9 +307,9 @@ std::string write_inp(const Fe_model& m, Dialect d) {
     std::size_t k = num.element_offset[b];
     for (Face_index f : mesh.faces()) {
       elem_id[b][f.idx()] = ++k;
-      o += std::to_string(k);
-      for (Vertex_index v : quad_vertices(mesh, f)) o += ", " + std::to_string(node_id[b][v.idx()]);
-      o += "\n";
+      put_id(o, k);
+      for (Vertex_index v : quad_vertices(mesh, f)) { o.append(", ", 2); put_id(o, node_id[b][v.idx()]); }
+      o += '\n';
     }
   }
   // Sets: per tooth, per boundary curve (and per tooth and curve), rims, contact surfaces.
@@ -311,11 +332,15 @@ std::string write_inp(const Fe_model& m, Dialect d) {
       const Boundary_tag tag = M.curve[e];
       if (tag.curve < 0) continue;
       const std::string cname = upper(to_string(static_cast<Boundary_curve>(tag.curve)));
+      // The edge's sets looked up once for both its nodes (std::map's references stay valid).
+      std::set<std::size_t>& by_curve = nsets[G + "_" + cname];
+      std::set<std::size_t>& by_tooth_curve = nsets[G + "_" + tooth_name(tag.tooth) + "_" + cname];
+      std::set<std::size_t>* rim = is_rim(tag.curve) ? &nsets[G + "_RIM"] : nullptr;
       for (int s = 0; s < 2; ++s) {
         const std::size_t id = node_id[b][mesh.vertex(e, s).idx()];
-        nsets[G + "_" + cname].insert(id);
-        nsets[G + "_" + tooth_name(tag.tooth) + "_" + cname].insert(id);
-        if (is_rim(tag.curve)) nsets[G + "_RIM"].insert(id);
+        by_curve.insert(id);
+        by_tooth_curve.insert(id);
+        if (rim) rim->insert(id);
       }
       // Contact only on the flanks of the model's contacts (touching, or open within open_contact_gap).
       bool in_contact = false;
@@ -341,11 +366,11 @@ std::string write_inp(const Fe_model& m, Dialect d) {
     }
     if (contact_faces.empty()) throw Error("gear " + std::to_string(b + 1) + " has no right-profile edges for contact");
     o += "*SURFACE, NAME=" + G + "_CONTACT, TYPE=ELEMENT\n";
-    for (auto& cf : contact_faces) o += std::to_string(cf.first) + ", S" + std::to_string(cf.second) + "\n";
+    for (auto& cf : contact_faces) { put_id(o, cf.first); o.append(", S", 3); put_id(o, static_cast<std::size_t>(cf.second)); o += '\n'; }
     // Per tooth: each tooth pair is its own contact pair (below).
     for (auto& kv : contact_faces_by_tooth) {
       o += "*SURFACE, NAME=" + G + "_" + tooth_name(kv.first) + "_CONTACT, TYPE=ELEMENT\n";
-      for (auto& cf : kv.second) o += std::to_string(cf.first) + ", S" + std::to_string(cf.second) + "\n";
+      for (auto& cf : kv.second) { put_id(o, cf.first); o.append(", S", 3); put_id(o, static_cast<std::size_t>(cf.second)); o += '\n'; }
     }
   }
   o += "*NSET, NSET=REF1\n" + std::to_string(num.ref1) + "\n*NSET, NSET=REF2\n" + std::to_string(num.ref2) + "\n";
@@ -373,9 +398,17 @@ std::string write_inp(const Fe_model& m, Dialect d) {
           const std::size_t id = node_id[b][v.idx()];
           if (!done.insert(id).second) continue;
           const double dx = mesh.point(v).x() - c.x, dy = mesh.point(v).y() - c.y;
-          const std::string i = std::to_string(id), r = std::to_string(ref), t = std::to_string(rot);
-          o += "3\n" + i + ", 1, 1., " + r + ", 1, -1., " + t + ", 1, " + real20(dy) + "\n3\n" + i + ", 2, 1., " + r +
-               ", 2, -1., " + t + ", 1, " + real20(-dx) + "\n";
+          for (int dof = 1; dof <= 2; ++dof) {
+            o += dof == 1 ? "3\n" : "\n3\n";
+            put_id(o, id);
+            o += dof == 1 ? ", 1, 1., " : ", 2, 1., ";
+            put_id(o, ref);
+            o += dof == 1 ? ", 1, -1., " : ", 2, -1., ";
+            put_id(o, rot);
+            o += ", 1, ";
+            put_real20(o, dof == 1 ? dy : -dx);
+          }
+          o += '\n';
         }
       }
     }
@@ -426,5 +459,7 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   o += "*END STEP\n";
   return o;
 }
+
+std::string inp_real20(double v) { return real20(v); }
 
 } // namespace gearquad

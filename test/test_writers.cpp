@@ -2,14 +2,18 @@
 
 #include "gearquad/base_mesh.h"
 #include "gearquad/error.h"
+#include "gearquad/fe_model.h"
 #include "gearquad/mesh_readers.h"
 #include "gearquad/mesh_writers.h"
 #include "gearquad/quality.h"
 #include "gearquad/writers.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 using namespace gearquad;
@@ -257,4 +261,40 @@ TEST_CASE("writers: quad_vertices gives a face's corners in the circulator's ord
       CHECK_THAT(e.what(), Catch::Contains(n == 3 ? "has 3 vertices" : "more than four vertices"));
     }
   }
+}
+
+// write_inp's numbers come from std::to_chars with a precision, which must print printf's digits
+// (CalculiX reads at most 20 characters of a number).
+TEST_CASE("writers: the deck's 20-character reals are printf's digits for coordinates and round and random doubles", "[writers]") {
+  auto reference = [](double v) {
+    char b[64];
+    for (int digits = 15;; --digits) {
+      std::snprintf(b, sizeof b, "%.*g", digits, v);
+      std::string s = b;
+      if (s.find_first_of(".eEn") == std::string::npos) s += ".";
+      if (s.size() <= 20 || digits <= 6) return s;
+    }
+  };
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> coord(-150.0, 150.0);
+  int mismatches = 0;
+  auto check = [&](double v) {
+    if (inp_real20(v) == reference(v)) return;
+    if (++mismatches <= 5) UNSCOPED_INFO(std::to_string(v) + ": " + inp_real20(v) + " against " + reference(v));
+  };
+  for (int i = 0; i < 30000; ++i) {
+    const double x = coord(rng);
+    check(x);                                         // mesh coordinates
+    check(x * 1e-5);                                  // near the centre: the 20-character limit
+    check(std::round(x * 1e4) / 1e4);                 // few digits
+    check(std::nextafter(std::round(x * 1e13) / 1e13, 1e300)); // 15 digits and a hair
+    check(999999999999999.5 * std::pow(10.0, static_cast<int>(rng() % 41) - 20)); // carries into a new decade
+    std::uint64_t bits = rng();
+    double r;
+    std::memcpy(&r, &bits, sizeof r);
+    check(r);                                         // any double, nan and inf included
+  }
+  for (double v : {0.0, -0.0, 1.0, -1.0, 100.0, 1e15, 1e16, 1e-5, 1e-4, 123456789012345.0, 1e300, 5e-324})
+    check(v);
+  CHECK(mismatches == 0);
 }

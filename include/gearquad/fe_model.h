@@ -159,4 +159,9 @@ Model_numbering model_numbering(const Fe_model& model, Dialect dialect);
 /// numbers them; 0 for removed vertices.
 std::array<std::vector<std::size_t>, 2> model_node_ids(const Fe_model& model, Dialect dialect);
 
+
+/// A coordinate or coefficient as write_inp prints it: printf's "%.15g" (fewer digits until it
+/// fits CalculiX's 20 characters, at least 6), with a decimal point added when it has none.
+std::string inp_real20(double v);
+
 } // namespace gearquad
