@@ -31,8 +31,7 @@ std::string real(double v) { // every real with a decimal point (CalculiX reads 
 // Coordinates and coefficients as precisely as fits in 20 characters: CalculiX reads at most 20
 // characters of a number, so "-7.39519908272701e-05" (21) became -7.395 and folded elements.
 // std::to_chars with a precision is printf's "%.*g", digit for digit (both exact), at a fraction
-// of glibc's cost.
-// real20(v) appended to o (no temporary string).
+// of glibc's cost. Appended to o: no temporary string per number (write_inp's node lines).
 void put_real20(std::string& o, double v) {
   char b[40];
   for (int digits = 15;; --digits) {
