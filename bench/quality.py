@@ -224,6 +224,80 @@ def gmsh_best(gq, loop, target, work):
     return results
 
 
+def percentile(v, p):
+    """Linear-interpolated percentile (as numpy's default), p in 0..100."""
+    v = sorted(v)
+    k = (len(v) - 1) * p / 100.0
+    f = int(math.floor(k))
+    c = min(f + 1, len(v) - 1)
+    return v[f] + (v[c] - v[f]) * (k - f)
+
+
+def element_class(transition, level):
+    return "template1" if transition == 1 else "template2" if transition == 2 else "base" if level == 0 else "refined"
+
+
+def random_runs(folder):
+    """The valid `mesh` runs of a kept robustness sweep (scripts/robustness_sweep.py --keep --out
+    FOLDER): per run its job's settings, report.json's figures and the worst element's class,
+    patch and level (from the binary .vtu, read by the sweep's own reader)."""
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    from robustness_sweep import read_vtu
+    work = os.path.join(folder, "work")
+    rows = []
+    for run_dir in sorted(os.listdir(work)):
+        out = os.path.join(work, run_dir, "out")
+        if not run_dir.endswith("_mesh") or not os.path.exists(os.path.join(out, "mesh.vtu")):
+            continue
+        job = open(os.path.join(work, run_dir, "job.toml")).read()
+        rep = json.load(open(os.path.join(out, "report.json")))
+        _n, cells, arr = read_vtu(os.path.join(out, "mesh.vtu"))
+        w = max(range(cells), key=lambda k: arr["oddy"][k])
+        design, gear = run_dir.split("_")[:2]
+        rows.append(dict(design=int(design), gear=int(gear), auto="counts_per_nseg" not in job,
+                         smoothed="[smoothing]" in job, z=int(re.search(r"z = (\d+)", rep["tooth"]).group(1)) if re.search(r"z = (\d+)", str(rep.get("tooth"))) else 0,
+                         nseg=rep["nseg"], elements=cells, oddy_max=rep["quality"]["oddy_max"],
+                         oddy_avg=rep["quality"]["oddy_avg"], sj_min=rep["quality"]["scaled_jacobian_min"],
+                         worst_class=element_class(arr["transition"][w], arr["level"][w]),
+                         worst_patch="ABCDEFGH"[arr["patch"][w]], worst_level=arr["level"][w],
+                         worst_sj=arr["scaled_jacobian"][w]))
+    return rows
+
+
+def random_report(folder, worst):
+    """Issue 11's random goal on a kept sweep: percentiles per group, the worst runs of the
+    automatic counts, and the class of the worst element of every run above f_O max 10."""
+    rows = random_runs(folder)
+    groups = [("automatic counts", lambda r: r["auto"]), ("  smoothed", lambda r: r["auto"] and r["smoothed"]),
+              ("  unsmoothed (no [smoothing])", lambda r: r["auto"] and not r["smoothed"]),
+              ("the paper's counts", lambda r: not r["auto"])]
+    md = ["| runs | count | f_O max median / 90th / 99th / largest | f_O avg median / 90th / 99th | smallest SJ |",
+          "|---|---|---|---|---|"]
+    for name, sel in groups:
+        s = [r for r in rows if sel(r)]
+        if not s:
+            continue
+        mx, av = [r["oddy_max"] for r in s], [r["oddy_avg"] for r in s]
+        md.append("| %s | %d | %.2f / %.2f / %.2f / %.2f | %.3f / %.3f / %.3f | %.3f |" % (
+            name.strip(), len(s), percentile(mx, 50), percentile(mx, 90), percentile(mx, 99), max(mx),
+            percentile(av, 50), percentile(av, 90), percentile(av, 99), min(r["sj_min"] for r in s)))
+    md += ["", "| design | gear | z | nseg | smoothed | elements | f_O max | f_O avg | worst element (class, patch, level, SJ) |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    auto = sorted((r for r in rows if r["auto"]), key=lambda r: -r["oddy_max"])
+    for r in auto[:worst]:
+        md.append("| %d | %d | %d | %d | %s | %d | %.2f | %.3f | %s, %s, %d, %.2f |" % (
+            r["design"], r["gear"], r["z"], r["nseg"], "yes" if r["smoothed"] else "no", r["elements"], r["oddy_max"],
+            r["oddy_avg"], r["worst_class"], r["worst_patch"], r["worst_level"], r["worst_sj"]))
+    tally = {}
+    for r in auto:
+        if r["oddy_max"] > 10:
+            k = (r["worst_class"], "smoothed" if r["smoothed"] else "unsmoothed")
+            tally[k] = tally.get(k, 0) + 1
+    md += ["", "automatic-count runs above f_O max 10 by the worst element's class: " +
+           (", ".join("%s %s %d" % (c, s, n) for (c, s), n in sorted(tally.items(), key=lambda kv: -kv[1])) or "none")]
+    return rows, "\n".join(md) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--gearquad", default=os.path.join(ROOT, "build", "gearquad"))
@@ -231,7 +305,18 @@ def main():
     ap.add_argument("--no-gmsh", action="store_true")
     ap.add_argument("--only", default="")
     ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--random", metavar="SWEEP_OUT",
+                    help="instead of the families: issue 11's random goal on a kept sweep "
+                         "(scripts/robustness_sweep.py --keep --out SWEEP_OUT)")
+    ap.add_argument("--worst", type=int, default=5, help="with --random: how many of the worst runs to list")
     a = ap.parse_args()
+    if a.random:
+        rows, md = random_report(a.random, a.worst)
+        os.makedirs(a.out, exist_ok=True)
+        json.dump(rows, open(os.path.join(a.out, "random.json"), "w"), indent=1)
+        open(os.path.join(a.out, "random.md"), "w").write(md)
+        print(md, end="")
+        return
     gq = os.path.abspath(a.gearquad)
     os.makedirs(a.out, exist_ok=True)
     only = set(a.only.split(",")) if a.only else None
