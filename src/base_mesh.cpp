@@ -170,7 +170,9 @@ Gear_model make_gear_model(const Section& section, const Seeding_options& option
   Gear_model out;
   out.section = section;
   auto t0 = Clock::now();
-  out.decomposition = decompose_tooth(section.tooth);
+  const auto& k = options.counts_per_nseg;
+  const bool automatic = !options.explicit_divisions && k.II == 0 && k.III == 0 && k.IV == 0 && k.V == 0;
+  out.decomposition = automatic ? decompose_tooth_automatic(section.tooth) : decompose_tooth(section.tooth);
   const double t_decomposition = since(t0);
   t0 = Clock::now();
   out.seeds = seed_curves(out.decomposition, options, section.size() > 1);

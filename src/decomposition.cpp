@@ -153,7 +153,9 @@ void refuse_pinched(const Tooth& t) {
 }
 
 // Steps i-vii of §2.1 with Q11, Q12 at the fillet parameters s11, s12 (the paper: 0.5, 0.5).
-Decomposition place_points(const Tooth& t, double s11, double s12) {
+// guarded_at (0..1, or negative for the band's nearer end): where the guard below puts Q13 in
+// its band when it fires; the paper's steps, which do not fire it, ignore it.
+Decomposition place_points(const Tooth& t, double s11, double s12, double guarded_at = -1.0) {
   Decomposition d;
   d.q11_parameter = s11;
   d.q12_parameter = s12;
@@ -194,7 +196,7 @@ Decomposition place_points(const Tooth& t, double s11, double s12) {
     const double y_rim = std::max(X[14].y, X[15].y), span = X[10].y - y_rim;
     const double lo = y_rim + 0.1 * span, hi = X[10].y - 0.1 * span;
     if (span > 0 && (X[13].y < lo || X[13].y > hi)) {
-      X[13].y = std::clamp(X[13].y, lo, hi);
+      X[13].y = guarded_at >= 0 ? lo + guarded_at * (hi - lo) : std::clamp(X[13].y, lo, hi);
       d.q13_guarded = true;
     }
   }
@@ -346,14 +348,36 @@ Decomposition search_fillet_points(const Tooth& t, Decomposition d, double q) {
   return d;
 }
 
-} // namespace
+// Where the guard fires, its band's nearer end is no better a place for Q13 than any other:
+// the fillets' normals say nothing there (cycloidal tooth: Q13 clamped a tenth above the
+// rim-side points, patches C-F tall and thin, base f_O 10.6 in E). Q13 goes where the patch
+// maps are best (patch_map_quality, the search's measure), over 21 heights of the band.
+Decomposition place_guarded_q13(const Tooth& t, Decomposition d) {
+  double q = patch_map_quality(d, 12);
+  for (int k = 0; k <= 20; ++k) {
+    try {
+      Decomposition e = place_points(t, d.q11_parameter, d.q12_parameter, 0.05 * k);
+      const double qe = patch_map_quality(e, 12);
+      if (qe > q) { q = qe; d = std::move(e); }
+    } catch (const Error&) { // coincident curve ends: not a candidate
+    }
+  }
+  return d;
+}
 
-Decomposition decompose_tooth(const Tooth& t) {
+Decomposition decompose(const Tooth& t, bool best_guarded_q13) {
   refuse_pinched(t);
   Decomposition d = place_points(t, 0.5, 0.5);
+  if (best_guarded_q13 && d.q13_guarded) d = place_guarded_q13(t, std::move(d));
   if (const double q = patch_map_quality(d, 12); q < search_below_quality) d = search_fillet_points(t, std::move(d), q);
   check_patches(d);
   return d;
 }
+
+} // namespace
+
+Decomposition decompose_tooth(const Tooth& t) { return decompose(t, false); }
+
+Decomposition decompose_tooth_automatic(const Tooth& t) { return decompose(t, true); }
 
 } // namespace gearquad

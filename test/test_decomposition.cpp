@@ -1,6 +1,9 @@
 #include "test_common.h"
 
+#include "gearquad/base_mesh.h"
 #include "gearquad/decomposition.h"
+#include "gearquad/mesh_checks.h"
+#include "gearquad/quality.h"
 #include "gearquad/error.h"
 
 using namespace gearquad;
@@ -128,4 +131,37 @@ TEST_CASE("decomposition: a pinched tooth is refused even where no fillet crosse
   // The same pinion with a larger shift: the neck grows past 0.15 m and the decomposition holds.
   p.profile_shift = -0.45;
   CHECK_NOTHROW(decompose_tooth(make_rack_tooth(p)));
+}
+
+// Issue 11: on the shifted pinion (m 4.5, z 16, x +0.5; data/quality/shifted_pinion.toml) the
+// fillets' normals put Q13 below the rim-side points and the guard clamped it a tenth above
+// them, leaving patches C-F tall (base mesh, automatic counts, nseg 2: f_O max 4.00, average
+// 1.41). For the automatic counts Q13 now goes where the patch maps are best: 2.60 / 0.98. The
+// paper's counts keep the clamp, and unguarded teeth (the paper's) are not touched.
+TEST_CASE("decomposition: a guarded Q13 goes where the patch maps are best with the automatic counts", "[decomposition]") {
+  Rack_gear_params p = gq_test::paper_gear();
+  p.module = 4.5;
+  p.teeth = 16;
+  p.profile_shift = 0.5;
+  const Tooth t = make_rack_tooth(p);
+  const Decomposition plain = decompose_tooth(t), best = decompose_tooth_automatic(t);
+  REQUIRE(plain.q13_guarded);
+  REQUIRE(best.q13_guarded);
+  // The clamp: a tenth of the band (rim-side points .. Q10) from its nearer end.
+  const double y_rim = std::max(plain.points[14].y, plain.points[15].y), span = plain.points[10].y - y_rim;
+  CHECK(std::min(std::abs(plain.points[13].y - (y_rim + 0.1 * span)), std::abs(plain.points[13].y - (plain.points[10].y - 0.1 * span))) < 1e-12);
+  CHECK(best.points[13].y > plain.points[13].y + 0.1 * span);
+  CHECK(patch_map_quality(best, 12) > patch_map_quality(plain, 12) + 0.05);
+  Seeding_options o;
+  o.nseg = 2;
+  const Quality_summary qa = summarize_quality(mesh_quads(make_base_mesh(make_section(t, 1), o).mesh));
+  CHECK(qa.oddy_max < 3.0);
+  CHECK(qa.oddy_avg < 1.1);
+  o.counts_per_nseg = {2, 2, 6, 1};
+  CHECK(make_gear_model(make_section(t, 1), o).decomposition.points[13].y == plain.points[13].y);
+  // The paper's tooth is not guarded: the same points either way.
+  const Tooth paper = make_rack_tooth(gq_test::paper_gear());
+  const Decomposition a = decompose_tooth(paper), b = decompose_tooth_automatic(paper);
+  CHECK_FALSE(a.q13_guarded);
+  for (int i = 1; i <= 16; ++i) CHECK(a.points[i] == b.points[i]);
 }

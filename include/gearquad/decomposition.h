@@ -68,4 +68,10 @@ double patch_map_quality(const Decomposition& d, int n = 16);
 /// Name of point id 1..16 ("P1".."P8", "Q9".."Q16").
 std::string point_name(int id);
 
+/// decompose_tooth for the automatic counts (no counts_per_nseg, no explicit divisions): where
+/// the guard fires, Q13 goes to the height of its band (21 tried) where the patch maps are best
+/// (patch_map_quality) instead of the band's nearer end. The paper's counts keep
+/// decompose_tooth, so that their meshes stay as they were.
+Decomposition decompose_tooth_automatic(const Tooth& tooth);
+
 } // namespace gearquad
