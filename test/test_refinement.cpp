@@ -333,8 +333,10 @@ TEST_CASE("refinement: template centres leave no piece below the shape floor on 
     INFO(name);
     const Mesh_run run = refine_reproducer(name);
     check_floor(run);
-    CHECK(run.refined->report.template_centres_moved > 0); // the repair was needed
-    CHECK(run.refined->report.templates_upgraded == 0);    // and enough
+    // The repair was needed; s2_d919's guarded Q13 has been placed by the patch maps since
+    // round 2 of issue 11 (decompose_tooth_automatic), and its centres no longer need it.
+    if (std::string(name) != "refinement_below_floor_s2_d919.toml") CHECK(run.refined->report.template_centres_moved > 0);
+    CHECK(run.refined->report.templates_upgraded == 0); // and enough
   }
 }
 
