@@ -519,8 +519,10 @@ KINDS = [
 ]
 CHECKED = {"rack_pointed", "oversized_fillet", "pointed_tooth", "no_involute", "root_radius", "rim",
            "tip_below_mate_root", "pitch_off_profile"}
-# Kinds that name a real impossibility but that the formulas here do not decide.
-UNCHECKED_LEGIT = {"rack_tip_narrow", "size_limit", "no_contact", "self_intersection", "section_misses_contact"}
+# Kinds that name a real impossibility but that the formulas here do not decide (coast
+# interference: the pair analysis' exact zero-backlash distance, which the message gives).
+UNCHECKED_LEGIT = {"rack_tip_narrow", "size_limit", "no_contact", "self_intersection", "section_misses_contact",
+                   "coast_interference"}
 
 
 def kind_of(msg):
