@@ -167,24 +167,43 @@ Vec2 patch_point(const Decomposition& d, int patch, double xi, double eta) {
 }
 
 Gear_model make_gear_model(const Section& section, const Seeding_options& options, Base_mesh_report* report) {
-  Gear_model out;
-  out.section = section;
-  auto t0 = Clock::now();
+  const auto t0 = Clock::now();
   const auto& k = options.counts_per_nseg;
   const bool automatic = !options.explicit_divisions && k.II == 0 && k.III == 0 && k.IV == 0 && k.V == 0;
-  out.decomposition = automatic ? decompose_tooth_automatic(section.tooth) : decompose_tooth(section.tooth);
+  Decomposition d = automatic ? decompose_tooth_automatic(section.tooth) : decompose_tooth(section.tooth);
   const double t_decomposition = since(t0);
-  t0 = Clock::now();
+  Gear_model out = make_gear_model(section, std::move(d), options, report);
+  if (report) report->seconds_decomposition = t_decomposition;
+  return out;
+}
+
+Gear_model make_gear_model(const Section& section, Decomposition decomposition, const Seeding_options& options,
+                           Base_mesh_report* report) {
+  Gear_model out;
+  out.section = section;
+  out.decomposition = std::move(decomposition);
+  const auto t0 = Clock::now();
   out.seeds = seed_curves(out.decomposition, options, section.size() > 1);
   check_base_mesh_size(out.seeds, section.size(), options); // the whole section, before anything is allocated
   if (report) {
-    report->seconds_decomposition = t_decomposition;
+    report->seconds_decomposition = 0;
     report->seconds_seeding = since(t0);
     for (int c = 1; c <= 23; ++c) report->divisions[c] = out.seeds.n(c);
     report->nseg = options.explicit_divisions ? 0 : options.nseg;
   }
   return out;
 }
+
+namespace {
+std::string fold_text(char patch, int tooth, Vec2 near) {
+  return std::string("patch ") + patch + " of tooth " + std::to_string(tooth) + " folds: an element near (" +
+         std::to_string(near.x) + ", " + std::to_string(near.y) + ") has a non-positive corner Jacobian";
+}
+} // namespace
+
+Patch_fold_error::Patch_fold_error(char patch, int tooth, Vec2 near, const std::string& gear_description)
+    : Error(fold_text(patch, tooth, near) + "; " + gear_description + ". Try another nseg or explicit divisions"),
+      patch_(patch), tooth_(tooth), near_(near), fold_(fold_text(patch, tooth, near)) {}
 
 Base_mesh make_base_mesh(const Section& section, const Seeding_options& options) {
   Base_mesh out;
@@ -272,10 +291,7 @@ Mesh make_base_mesh(const Gear_model& model, Base_mesh_report* report) {
       const auto& g = gid[i];
       const std::array<Vec2, 4> pts{xy_of(g[q.v[0]]), xy_of(g[q.v[1]]), xy_of(g[q.v[2]]), xy_of(g[q.v[3]])};
       if (!quad_is_positive(pts))
-        throw Patch_fold_error(std::string("patch ") + patch_letter[q.patch] + " of tooth " + std::to_string(k) +
-                    " folds: an element near (" + std::to_string(pts[0].x) + ", " + std::to_string(pts[0].y) +
-                    ") has a non-positive corner Jacobian; " + section.tooth.description +
-                    ". Try another nseg or explicit divisions");
+        throw Patch_fold_error(patch_letter[q.patch], k, pts[0], section.tooth.description);
       const Face_index f = builder.add({Vertex_index(g[q.v[0]]), Vertex_index(g[q.v[1]]), Vertex_index(g[q.v[2]]),
                                         Vertex_index(g[q.v[3]])});
       if (f == Mesh::null_face())

@@ -155,7 +155,10 @@ void refuse_pinched(const Tooth& t) {
 // Steps i-vii of §2.1 with Q11, Q12 at the fillet parameters s11, s12 (the paper: 0.5, 0.5).
 // guarded_at (0..1, or negative for the band's nearer end): where the guard below puts Q13 in
 // its band when it fires; the paper's steps, which do not fire it, ignore it.
-Decomposition place_points(const Tooth& t, double s11, double s12, double guarded_at = -1.0) {
+// q13_at: Q13 placed there instead (the search for a spine off the axis below), every curve
+// from it built as usual.
+Decomposition place_points(const Tooth& t, double s11, double s12, double guarded_at = -1.0,
+                           const Vec2* q13_at = nullptr) {
   Decomposition d;
   d.q11_parameter = s11;
   d.q12_parameter = s12;
@@ -200,6 +203,7 @@ Decomposition place_points(const Tooth& t, double s11, double s12, double guarde
       d.q13_guarded = true;
     }
   }
+  if (q13_at) X[13] = *q13_at;
 
   auto on = [&](int c, BC bc, double t0, double t1) {
     d.on_boundary[c] = {static_cast<int>(bc), t0, t1};
@@ -365,11 +369,46 @@ Decomposition place_guarded_q13(const Tooth& t, Decomposition d) {
   return d;
 }
 
+// Where no fillet placement keeps the patch maps from nearly folding, the neck lies off the
+// axis: an asymmetric undercut pinion (z 6-7, 24/12.6 deg) whose one fillet bulges to within
+// 0.02 mm of Y_L leaves patch D or F a sliver between c16/c21 and that fillet at every nseg.
+// Q13 then leaves the axis towards the neck's middle: the heights of its band times positions
+// across the neck, keeping the best patch maps whose curves do not cross (check_patches).
+Decomposition search_off_axis_q13(const Tooth& t, Decomposition d, double q) {
+  const auto [left, right] = neck_half_widths(t);
+  const auto& X = d.points;
+  const double y_rim = std::max(X[14].y, X[15].y), span = X[10].y - y_rim;
+  if (!(span > 0)) return d;
+  std::vector<std::pair<double, Decomposition>> better;
+  for (int h = 0; h <= 20; ++h)
+    for (int w = 1; w <= 9; ++w) {
+      const Vec2 at{-left + 0.1 * w * (left + right), y_rim + span * (0.1 + 0.04 * h)};
+      try {
+        Decomposition e = place_points(t, d.q11_parameter, d.q12_parameter, -1.0, &at);
+        const double qe = patch_map_quality(e, 12);
+        if (qe > q) better.emplace_back(qe, std::move(e));
+      } catch (const Error&) { // coincident curve ends: not a candidate
+      }
+    }
+  std::stable_sort(better.begin(), better.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (auto& [qe, e] : better) {
+    try {
+      check_patches(e);
+      return std::move(e);
+    } catch (const Error&) { // a curve crosses another: the next best
+    }
+  }
+  return d;
+}
+
 Decomposition decompose(const Tooth& t, bool best_guarded_q13) {
   refuse_pinched(t);
   Decomposition d = place_points(t, 0.5, 0.5);
   if (best_guarded_q13 && d.q13_guarded) d = place_guarded_q13(t, std::move(d));
-  if (const double q = patch_map_quality(d, 12); q < search_below_quality) d = search_fillet_points(t, std::move(d), q);
+  if (double q = patch_map_quality(d, 12); q < search_below_quality) {
+    d = search_fillet_points(t, std::move(d), q);
+    if (q = patch_map_quality(d, 12); q < search_below_quality) d = search_off_axis_q13(t, std::move(d), q);
+  }
   check_patches(d);
   return d;
 }

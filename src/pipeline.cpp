@@ -183,22 +183,30 @@ Base_mesh run_base_mesh(const Job& job, const Tooth& tooth, const Run_options& o
     rethrow_for(tooth, e);
   }
   const int asked = seeding.nseg;
-  std::string folded; // the fold at the nseg asked
+  std::string folded, fold; // the message and the fold (without its advice) at the nseg asked
+  Base_mesh base;
+  bool decomposed = false; // the decomposition does not depend on nseg: a retry re-seeds only
+  double seconds_decomposition = 0;
   for (;;) {
     try {
       if (o.progress) o.progress("base mesh", -1.0, "");
-      Base_mesh base = make_base_mesh(section, seeding);
+      Gear_model& model = base;
+      model = decomposed ? make_gear_model(section, std::move(base.decomposition), seeding, &base.report)
+                         : make_gear_model(section, seeding, &base.report);
+      if (!decomposed) seconds_decomposition = base.report.seconds_decomposition;
+      base.report.seconds_decomposition = seconds_decomposition;
+      decomposed = true;
+      base.mesh = make_base_mesh(static_cast<const Gear_model&>(base), &base.report);
       const Base_mesh_report& br = base.report;
       report(o.progress, "base mesh", br.seconds_decomposition + br.seconds_seeding + br.seconds_meshing,
              std::to_string(br.elements) + " elements");
       if (seeding.nseg != asked) {
-        const std::string fold = folded.substr(0, folded.find(". Try another nseg")); // its advice taken here
         base.report.warnings.push_back("nseg " + std::to_string(asked) + " folds the base mesh (" + fold + "); meshed at nseg " +
                                        std::to_string(seeding.nseg) + " instead");
       }
       return base;
     } catch (const Patch_fold_error& e) {
-      if (seeding.nseg == asked) folded = e.what();
+      if (seeding.nseg == asked) { folded = e.what(); fold = e.fold(); }
       if (seeding.explicit_divisions) rethrow_for(tooth, e);
       if (seeding.nseg == asked + fold_retries) throw Patch_fold_error(folded + "; nseg " + std::to_string(asked + 1) + " to " +
                                                                     std::to_string(seeding.nseg) + " fold too");

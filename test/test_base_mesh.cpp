@@ -199,3 +199,46 @@ TEST_CASE("base mesh: undercut pinions with a neck above the pinch limit mesh at
     }
   }
 }
+
+// The sweeps' last fold class (test/robustness/asymmetric_neck_*): asymmetric undercut pinions
+// (z 6-7, 24/12.6 and 21.4/12.4 deg) whose right fillet bulges to within about 0.02 mm of the
+// axis Y_L. With Q13 on the axis no fillet placement keeps patch D or F from being a sliver
+// between c16/c23 and that fillet (maps -0.019 and 0.017): seed 18's design 9794 folded at
+// nseg 4-6, seed 19's design 235 at nseg 1-5. Q13 now leaves the axis towards the neck's middle.
+TEST_CASE("base mesh: asymmetric pinions whose neck lies off the axis mesh with Q13 moved off it", "[base_mesh]") {
+  struct Case { double m; int z; std::array<double, 2> alpha; double rho, ha, hf, x, thin; };
+  const Case cases[] = {
+      {1.886, 7, {24.01, 12.58}, 0.201, 1.149, 1.567, -0.378, 0.0408}, // seed 18 d9794, gear 2
+      {0.742, 6, {21.36, 12.44}, 0.132, 0.965, 1.592, -0.21, 0.0},     // seed 19 d235, gear 2
+  };
+  for (const Case& c : cases) {
+    Rack_gear_params p;
+    p.module = c.m;
+    p.teeth = c.z;
+    p.flank = {Flank_params{c.alpha[0], c.rho}, Flank_params{c.alpha[1], c.rho}};
+    p.addendum_coef = c.ha;
+    p.dedendum_coef = c.hf;
+    p.profile_shift = c.x;
+    p.thinning = c.thin;
+    const Tooth t = make_rack_tooth(p);
+    const Decomposition d = decompose_tooth(t);
+    INFO("z " << c.z << ": Q13 at (" << d.points[13].x << ", " << d.points[13].y << "), patch map quality "
+              << patch_map_quality(d));
+    CHECK(d.points[13].x < -0.05 * c.m); // towards the neck's middle, left of the axis
+    CHECK(patch_map_quality(d) > 0.15);
+    // nseg 1 (one element across a patch) still folds, where the pipeline retries one finer; at
+    // nseg 2 the z 6's patch D keeps two elements at 0.02 below P4 (valid, below the shape floor).
+    for (int nseg = 2; nseg <= 6; ++nseg) {
+      Seeding_options o;
+      o.nseg = nseg;
+      INFO("nseg " << nseg);
+      for (int paper_counts = 0; paper_counts < 2; ++paper_counts) {
+        if (paper_counts) o.counts_per_nseg = {2, 2, 6, 1};
+        double sj = -1;
+        CHECK_NOTHROW(sj = min_scaled_jacobian(make_base_mesh(make_section(t, 3), o).mesh));
+        CHECK(sj > 0);
+        if (nseg >= 3) CHECK(sj >= scaled_jacobian_floor);
+      }
+    }
+  }
+}

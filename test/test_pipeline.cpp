@@ -133,14 +133,24 @@ TEST_CASE("pipeline: a base mesh that folds at the nseg asked is made one nseg f
   Job job = read_job(GEARQUAD_DATA_DIR "/../test/robustness/patch_e_folds_nseg1_z7_sp22_d0_mesh2.toml");
   const Tooth tooth = make_tooth(job, 2);
   REQUIRE(job.seeding.nseg == 1);
-  CHECK_THROWS_AS(make_base_mesh(make_section(tooth, job.section_teeth), job.seeding), Patch_fold_error);
+  try {
+    make_base_mesh(make_section(tooth, job.section_teeth), job.seeding);
+    FAIL("nseg 1 does not fold");
+  } catch (const Patch_fold_error& e) { // the fold as fields, the message built from them
+    CHECK(e.patch() == 'E');
+    CHECK(e.tooth() == 0);
+    CHECK(std::string(e.what()).rfind(e.fold(), 0) == 0);
+    CHECK_THAT(e.fold(), Catch::StartsWith("patch E of tooth 0 folds: an element near (") &&
+                             Catch::EndsWith("has a non-positive corner Jacobian"));
+    CHECK_THAT(e.what(), Catch::Contains(tooth.description) && Catch::EndsWith("Try another nseg or explicit divisions"));
+  }
   Run_options o;
   o.gear = 2;
   const Base_mesh base = run_base_mesh(job, tooth, o);
   CHECK(base.report.nseg == 2);
   REQUIRE(base.report.warnings.size() == 1);
-  CHECK_THAT(base.report.warnings[0], Catch::Contains("nseg 1 folds the base mesh (patch E of tooth 0 folds") &&
-                                          Catch::Contains("meshed at nseg 2 instead"));
+  CHECK_THAT(base.report.warnings[0], Catch::StartsWith("nseg 1 folds the base mesh (patch E of tooth 0 folds") &&
+                                          Catch::EndsWith("non-positive corner Jacobian); meshed at nseg 2 instead"));
   CHECK(check_mesh(base.mesh).inverted == 0);
   // The whole run (refined, as the sweep ran it) is valid, and a mesh that did not fold has no warning.
   const Mesh_run run = run_mesh(job, tooth, job_contact(job), o);

@@ -25,11 +25,25 @@ struct Base_mesh_report {
 };
 
 /// Thrown by make_base_mesh when an element of a patch folds: the seeds' counts cannot map that
-/// patch (one element across a curved patch at nseg 1, say). An Error with the same message;
-/// its own type so that a caller can retry with other counts.
+/// patch (one element across a curved patch at nseg 1, say). An Error whose message is fold(),
+/// the gear's description and advice; its own type, with the fold as fields, so that a caller
+/// can retry with other counts and report the fold in its own words.
 class Patch_fold_error : public Error {
 public:
+  /// A message only (a caller's summary of several folds): fold() is empty, patch() is 0.
   using Error::Error;
+  Patch_fold_error(char patch, int tooth, Vec2 near, const std::string& gear_description);
+  char patch() const { return patch_; }   ///< 'A'..'H'
+  int tooth() const { return tooth_; }    ///< the section's tooth index (-1, 0, 1, ...)
+  Vec2 near() const { return near_; }     ///< the first corner of the folded element
+  /// "patch D of tooth -1 folds: an element near (x, y) has a non-positive corner Jacobian".
+  const std::string& fold() const { return fold_; }
+
+private:
+  char patch_ = 0;
+  int tooth_ = 0;
+  Vec2 near_{};
+  std::string fold_;
 };
 
 /// The geometry model of a section, apart from any mesh (the role gmsh's GModel plays): the
@@ -44,6 +58,12 @@ struct Gear_model {
 /// Decomposes the section's tooth (§2.1) and seeds its curves (§2.2). Throws Error when the
 /// decomposition or the seeds are invalid.
 Gear_model make_gear_model(const Section& section, const Seeding_options& options,
+                           Base_mesh_report* report = nullptr);
+
+/// Seeds a decomposition made before (decompose_tooth or decompose_tooth_automatic of the
+/// section's tooth, as the options' counts ask): a caller trying other counts on the same tooth
+/// re-seeds without decomposing again.
+Gear_model make_gear_model(const Section& section, Decomposition decomposition, const Seeding_options& options,
                            Base_mesh_report* report = nullptr);
 
 /// Meshes every patch of every tooth of the model (§2.3) into one conformal mesh with the gq_

@@ -55,10 +55,14 @@ struct Decomposition {
   double q11_parameter = 0.5, q12_parameter = 0.5;
 };
 
-/// Steps i-vii of §2.1 (with one guard: Q13 is kept on Y_L between the rim-side points and Q10,
-/// a tenth of that span from either end, when the fillet normals put it outside), then checks the patches (four sides, simple, counter-clockwise, no
+/// Steps i-vii of §2.1, then checks the patches (four sides, simple, counter-clockwise, no
 /// curve crossing another except at shared ends; exact predicates). Throws Error naming the
-/// failing patch or curve.
+/// failing patch or curve. Not in the paper, each only where the paper's steps fail:
+/// - Q13 is kept on Y_L between the rim-side points and Q10, a tenth of that span from either
+///   end, when the fillet normals put it outside (q13_guarded);
+/// - when the patch maps nearly fold (patch_map_quality below 0.15), Q11 and Q12 are searched
+///   along the fillets, and if the maps are still below 0.15, Q13 leaves Y_L for the place
+///   across the neck and in its band where they are best (an asymmetric neck off the axis).
 Decomposition decompose_tooth(const Tooth& tooth);
 
 /// The smallest corner scaled Jacobian of the patch maps A-H (base_mesh.h patch_point) on an
