@@ -159,6 +159,39 @@ TEST_CASE("base mesh: the paper's example, counts per patch", "[base_mesh]") {
   }
 }
 
+namespace {
+struct Pinion { double m; int z; std::array<double, 2> alpha, rho; double ha, hf, x, thin; };
+
+Tooth pinion_tooth(const Pinion& c) {
+  Rack_gear_params p;
+  p.module = c.m;
+  p.teeth = c.z;
+  p.flank = {Flank_params{c.alpha[0], c.rho[0]}, Flank_params{c.alpha[1], c.rho[1]}};
+  p.addendum_coef = c.ha;
+  p.dedendum_coef = c.hf;
+  p.profile_shift = c.x;
+  p.thinning = c.thin;
+  return make_rack_tooth(p);
+}
+
+// Three-tooth base meshes at nseg first..6, automatic and the paper's counts: no fold, and at or
+// above the shape floor from nseg floor_from.
+void check_meshes_from(const Tooth& t, int first, int floor_from) {
+  for (int nseg = first; nseg <= 6; ++nseg) {
+    Seeding_options o;
+    o.nseg = nseg;
+    INFO("nseg " << nseg);
+    for (int paper_counts = 0; paper_counts < 2; ++paper_counts) {
+      if (paper_counts) o.counts_per_nseg = {2, 2, 6, 1};
+      double sj = -1;
+      CHECK_NOTHROW(sj = min_scaled_jacobian(make_base_mesh(make_section(t, 3), o).mesh));
+      CHECK(sj > 0);
+      if (nseg >= floor_from) CHECK(sj >= scaled_jacobian_floor);
+    }
+  }
+}
+} // namespace
+
 // The robustness sweep's seed 7 folds (test/robustness/patch_e_f_*): strongly undercut pinions
 // whose necks (0.17-0.2 m) are above the pinch limit. With Q11 and Q12 in the fillets' middles, at
 // the neck, Q13 fell at the neck's height and c22/c23 ran along the flaring fillets: patch maps of
@@ -166,37 +199,18 @@ TEST_CASE("base mesh: the paper's example, counts per patch", "[base_mesh]") {
 // fillets when the maps are below 0.15; every nseg meshes without a fold and above
 // the shape floor.
 TEST_CASE("base mesh: undercut pinions with a neck above the pinch limit mesh at every nseg", "[base_mesh]") {
-  struct Case { double m; int z; std::array<double, 2> alpha, rho; double ha, hf, x, thin; };
-  const Case cases[] = {
+  const Pinion cases[] = {
       {2.7, 8, {12.13, 12.13}, {0.418, 0.418}, 0.948, 1.589, -0.434, 0.0394},   // d8181, gear 2
       {5.444, 7, {26.06, 17.47}, {0.2, 0.2}, 1.327, 1.453, -0.486, 0.2014},     // d6033, gear 2
       {1.762, 6, {16.13, 27.25}, {0.406, 0.244}, 0.804, 1.294, -0.551, 0.0381}, // d1460, gear 1
   };
-  for (const Case& c : cases) {
-    Rack_gear_params p;
-    p.module = c.m;
-    p.teeth = c.z;
-    p.flank = {Flank_params{c.alpha[0], c.rho[0]}, Flank_params{c.alpha[1], c.rho[1]}};
-    p.addendum_coef = c.ha;
-    p.dedendum_coef = c.hf;
-    p.profile_shift = c.x;
-    p.thinning = c.thin;
-    const Tooth t = make_rack_tooth(p);
+  for (const Pinion& c : cases) {
+    const Tooth t = pinion_tooth(c);
     const Decomposition d = decompose_tooth(t);
     INFO("z " << c.z << ", x " << c.x << ": Q11 at " << d.q11_parameter << ", Q12 at " << d.q12_parameter
               << " of the fillets, patch map quality " << patch_map_quality(d));
     CHECK(patch_map_quality(d) > 0.1);
-    for (int nseg = 1; nseg <= 6; ++nseg) {
-      Seeding_options o;
-      o.nseg = nseg;
-      INFO("nseg " << nseg);
-      for (int paper_counts = 0; paper_counts < 2; ++paper_counts) {
-        if (paper_counts) o.counts_per_nseg = {2, 2, 6, 1};
-        double sj = -1;
-        CHECK_NOTHROW(sj = min_scaled_jacobian(make_base_mesh(make_section(t, 3), o).mesh));
-        CHECK(sj >= scaled_jacobian_floor);
-      }
-    }
+    check_meshes_from(t, 1, 1);
   }
 }
 
@@ -206,21 +220,12 @@ TEST_CASE("base mesh: undercut pinions with a neck above the pinch limit mesh at
 // between c16/c23 and that fillet (maps -0.019 and 0.017): seed 18's design 9794 folded at
 // nseg 4-6, seed 19's design 235 at nseg 1-5. Q13 now leaves the axis towards the neck's middle.
 TEST_CASE("base mesh: asymmetric pinions whose neck lies off the axis mesh with Q13 moved off it", "[base_mesh]") {
-  struct Case { double m; int z; std::array<double, 2> alpha; double rho, ha, hf, x, thin; };
-  const Case cases[] = {
-      {1.886, 7, {24.01, 12.58}, 0.201, 1.149, 1.567, -0.378, 0.0408}, // seed 18 d9794, gear 2
-      {0.742, 6, {21.36, 12.44}, 0.132, 0.965, 1.592, -0.21, 0.0},     // seed 19 d235, gear 2
+  const Pinion cases[] = {
+      {1.886, 7, {24.01, 12.58}, {0.201, 0.201}, 1.149, 1.567, -0.378, 0.0408}, // seed 18 d9794, gear 2
+      {0.742, 6, {21.36, 12.44}, {0.132, 0.132}, 0.965, 1.592, -0.21, 0.0},     // seed 19 d235, gear 2
   };
-  for (const Case& c : cases) {
-    Rack_gear_params p;
-    p.module = c.m;
-    p.teeth = c.z;
-    p.flank = {Flank_params{c.alpha[0], c.rho}, Flank_params{c.alpha[1], c.rho}};
-    p.addendum_coef = c.ha;
-    p.dedendum_coef = c.hf;
-    p.profile_shift = c.x;
-    p.thinning = c.thin;
-    const Tooth t = make_rack_tooth(p);
+  for (const Pinion& c : cases) {
+    const Tooth t = pinion_tooth(c);
     const Decomposition d = decompose_tooth(t);
     INFO("z " << c.z << ": Q13 at (" << d.points[13].x << ", " << d.points[13].y << "), patch map quality "
               << patch_map_quality(d));
@@ -228,17 +233,6 @@ TEST_CASE("base mesh: asymmetric pinions whose neck lies off the axis mesh with 
     CHECK(patch_map_quality(d) > 0.15);
     // nseg 1 (one element across a patch) still folds, where the pipeline retries one finer; at
     // nseg 2 the z 6's patch D keeps two elements at 0.02 below P4 (valid, below the shape floor).
-    for (int nseg = 2; nseg <= 6; ++nseg) {
-      Seeding_options o;
-      o.nseg = nseg;
-      INFO("nseg " << nseg);
-      for (int paper_counts = 0; paper_counts < 2; ++paper_counts) {
-        if (paper_counts) o.counts_per_nseg = {2, 2, 6, 1};
-        double sj = -1;
-        CHECK_NOTHROW(sj = min_scaled_jacobian(make_base_mesh(make_section(t, 3), o).mesh));
-        CHECK(sj > 0);
-        if (nseg >= 3) CHECK(sj >= scaled_jacobian_floor);
-      }
-    }
+    check_meshes_from(t, 2, 3);
   }
 }
