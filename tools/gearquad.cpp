@@ -30,7 +30,7 @@
 int main(int argc, char** argv) {
   using namespace gearquad;
   using namespace gearquad::cli;
-  reexec_with_huge_pages(argv);
+  reexec_with_huge_pages(argc, argv);
   CLI::App app{"gearquad: locally refined quadrilateral finite element meshes of gears\n"
                "(Roda-Casanova & Sanchez-Marin). Every command reads a TOML job file; see data/."};
   app.require_subcommand(1);
