@@ -11,6 +11,8 @@
 #include <optional>
 #include <type_traits>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace gearquad {
 namespace {
@@ -44,6 +46,38 @@ struct Tooth_template {
     pos.push_back(p); logical.push_back(l); bparam.push_back(b);
     return static_cast<int>(pos.size()) - 1;
   }
+};
+
+// patch_point for the template's grid: where opposite sides carry the same seeds (most of the
+// area: patches A, B, G, H at the automatic seeding) xi is the same double down a column and eta
+// along a row, so the bottom/top side points are kept per column and the left/right ones per
+// row, reused when the argument is bitwise the one they were made for. The same doubles as
+// patch_point, which is patch_point_of_sides of the same side points.
+class Patch_point_memo {
+public:
+  Patch_point_memo(const Decomposition& d, int patch, int nx, int ny)
+      : d_(d), patch_(patch), col_(static_cast<std::size_t>(nx) + 1), row_(static_cast<std::size_t>(ny) + 1) {}
+  Vec2 point(int i, int j, double xi, double eta) {
+    const std::array<Vec2, 2>& bt = sides(col_[static_cast<std::size_t>(i)], true, xi);
+    const std::array<Vec2, 2>& lr = sides(row_[static_cast<std::size_t>(j)], false, eta);
+    return detail::patch_point_of_sides(d_, patch_, xi, eta, bt[0], bt[1], lr[0], lr[1]);
+  }
+
+private:
+  struct Slot { bool set = false; std::uint64_t key = 0; std::array<Vec2, 2> p; };
+  const std::array<Vec2, 2>& sides(Slot& s, bool xi_sides, double u) {
+    std::uint64_t k;
+    std::memcpy(&k, &u, sizeof k);
+    if (!s.set || s.key != k) {
+      detail::patch_side_points(d_, patch_, xi_sides, u, s.p);
+      s.set = true;
+      s.key = k;
+    }
+    return s.p;
+  }
+  const Decomposition& d_;
+  int patch_;
+  std::vector<Slot> col_, row_;
 };
 
 Tooth_template build_template(const Decomposition& d, const Seeds& s) {
@@ -89,6 +123,7 @@ Tooth_template build_template(const Decomposition& d, const Seeds& s) {
       const int n = static_cast<int>(nodes.size()) - 1;
       return nodes[ps.reversed ? n - k : k];
     };
+    Patch_point_memo sides(d, pi, nx, ny);
     std::vector<int> id(static_cast<std::size_t>(nx + 1) * (ny + 1));
     std::vector<std::array<double, 2>> uv(id.size());
     for (int j = 0; j <= ny; ++j)
@@ -107,7 +142,7 @@ Tooth_template build_template(const Decomposition& d, const Seeds& s) {
           xi = (sb[i] + sl[j] * db) / (1.0 - dl * db);
           eta = sl[j] + xi * dl;
         }
-        if (node < 0) node = T.add(patch_point(d, pi, xi, eta), {0, pi, xi, eta});
+        if (node < 0) node = T.add(sides.point(i, j, xi, eta), {0, pi, xi, eta});
         else if (T.logical[node].patch < 0) T.logical[node] = {0, pi, xi, eta};
         id[k] = node;
         uv[k] = {xi, eta};
