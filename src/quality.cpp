@@ -10,7 +10,15 @@
 namespace gearquad {
 
 
-Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
+namespace {
+
+// quad_quality, and whether its corner determinants already show every corner turning left
+// (then quad_is_positive(q) is true). Corner k's cross(a, b) is the orientation determinant of
+// (q[k-1], q[k], q[k+1]) up to a cyclic shift of its points, which keeps its exact value; in
+// doubles it is far past its rounding beyond 1e-12 of its terms' sum (a few units of 1e-16 of
+// that sum, with or without a fused multiply-add), as in quad_is_positive's own filter. Below
+// that, or near underflow or overflow, `left` is false and the exact predicate decides.
+Quad_quality measure_quad(const std::array<Vec2, 4>& q, bool& left) {
   Quad_quality r;
   r.oddy = 0.0;
   r.scaled_jacobian = std::numeric_limits<double>::infinity();
@@ -18,7 +26,7 @@ Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
   r.max_angle = 0.0;
   double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
   double cr[4], dt[4];
-  bool all_left = true;
+  bool all_left = true, certain = true;
   // Corner k's second edge is corner k-1's first reversed: the same length (the squares of exact
   // negatives), so each edge's root is taken once.
   double len[4];
@@ -30,6 +38,8 @@ Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
     r.scaled_jacobian = std::min(r.scaled_jacobian, cross(a, b) / (la * lb));
     cr[k] = cross(a, b);
     dt[k] = dot(a, b);
+    const double terms = std::abs(a.x * b.y) + std::abs(a.y * b.x);
+    certain = certain && terms > 1e-280 && terms < 1e280 && cr[k] > 1e-12 * terms;
     all_left = all_left && cr[k] > 0.0;
     lmin = std::min(lmin, la);
     lmax = std::max(lmax, la);
@@ -64,7 +74,15 @@ Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
     if (!not_min[k]) r.min_angle = std::min(r.min_angle, ang);
     if (!not_max[k]) r.max_angle = std::max(r.max_angle, ang);
   }
+  left = certain;
   return r;
+}
+
+} // namespace
+
+Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
+  bool left;
+  return measure_quad(q, left);
 }
 
 std::vector<std::array<Vec2, 4>> mesh_quads(const Mesh& m) {
@@ -153,13 +171,14 @@ Quality_summary compute_quality(Mesh& m) {
         ++k;
         h = m.next(h);
       } while (h != h0);
-      const Quad_quality r = quad_quality(q);
+      bool left;
+      const Quad_quality r = measure_quad(q, left);
       M.quality[f] = r.oddy;
       sj[f] = r.scaled_jacobian;
       amin[f] = r.min_angle;
       amax[f] = r.max_angle;
       ar[f] = r.aspect_ratio;
-      positive[i] = quad_is_positive(q);
+      positive[i] = left || quad_is_positive(q); // = quad_is_positive(q): see measure_quad
     }
   };
   // The calling thread also sums up afterwards: it measures a little less than half.
