@@ -129,6 +129,34 @@ TEST_CASE("threads: the quality of a large mesh, measured on two threads, is the
   }
 }
 
+TEST_CASE("threads: compute_quality counts a corner that rounds to a left turn but turns right as inverted, on one and two threads", "[threads]") {
+  // 60,000 separate unit squares (above the two-thread size) and, in each thread's part, a quad
+  // whose corner q0 lies a hair right of the line q3-q1: its determinant in doubles from q0's
+  // edges is 4.4e-16 > 0, exactly -9.6e-17 (found by search with rational arithmetic). The sign
+  // test compute_quality takes from quad_quality's determinants must leave it to the exact
+  // predicate (with `> 0` as its filter this counted 0 inverted).
+  const std::array<Vec2, 4> bad{Vec2{4.199068543725111, 0.4379920405578519}, Vec2{4.984443826207871, 2.7754628479936274},
+                                Vec2{3.030333140007223, 0.8306796817992319}, Vec2{3.3088746354632654, -2.2114448846039743}};
+  REQUIRE_FALSE(quad_is_positive(bad));
+  Mesh m;
+  const int n = 60000;
+  for (int i = 0; i < n; ++i) {
+    std::array<Vec2, 4> q{Vec2{0, 0}, Vec2{1, 0}, Vec2{1, 1}, Vec2{0, 1}};
+    if (i == 100 || i == 50000) q = bad;
+    const double dx = 10.0 * (i % 300), dy = 10.0 * (i / 300);
+    std::array<Vertex_index, 4> v;
+    for (int k = 0; k < 4; ++k) v[k] = m.add_vertex(Point_3(q[k].x + (i == 100 || i == 50000 ? 0.0 : dx), q[k].y + dy, 0.0));
+    REQUIRE(m.add_face(v[0], v[1], v[2], v[3]) != Mesh::null_face());
+  }
+  std::size_t expected = 0;
+  for (const auto& q : mesh_quads(m)) expected += !quad_is_positive(q);
+  REQUIRE(expected == 2);
+  for (int one = 0; one < 2; ++one) {
+    Mesh c = m;
+    CHECK(with_threads(one == 1, [&] { return compute_quality(c); }).inverted == expected);
+  }
+}
+
 TEST_CASE("threads: a refinement on two threads gives the one-thread mesh, maps and report", "[threads]") {
   // 81,192 elements all split once (above the sizes at which the node positions and the face
   // maps are made on two threads), twice near the pitch radius: templates on the way.
