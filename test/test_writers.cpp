@@ -298,3 +298,35 @@ TEST_CASE("writers: the deck's 20-character reals are printf's digits for coordi
     check(v);
   CHECK(mismatches == 0);
 }
+
+TEST_CASE("writers: the raw .vtu's points are x, y, +0 whatever z the mesh's points carry", "[writers]") {
+  // write_vtu writes the points' array as it is when every z is +0.0; a point with another z
+  // (here 1.0 or -0.0) must still come out as x, y, +0 (with the fast path taken regardless,
+  // the file carried the 1.0 and the -0.0).
+  for (const double z : {0.0, 1.0, -0.0}) {
+    INFO(z);
+    Mesh m;
+    std::array<Vertex_index, 6> v;
+    const double xy[6][2] = {{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}};
+    for (int i = 0; i < 6; ++i) v[i] = m.add_vertex(Point_3(xy[i][0], xy[i][1], i == 4 ? z : 0.0));
+    REQUIRE(m.add_face(v[0], v[1], v[4], v[5]) != Mesh::null_face());
+    REQUIRE(m.add_face(v[1], v[2], v[3], v[4]) != Mesh::null_face());
+    add_gear_maps(m);
+    const std::string vtu = mesh_vtu(m, Vtu_encoding::raw);
+    const std::string mark = "<AppendedData encoding=\"raw\">\n_";
+    const std::size_t at = vtu.find(mark);
+    REQUIRE(at != std::string::npos);
+    std::uint64_t nbytes = 0;
+    std::memcpy(&nbytes, vtu.data() + at + mark.size(), sizeof nbytes);
+    REQUIRE(nbytes == 6 * 24);
+    for (int i = 0; i < 6; ++i) {
+      double p[3];
+      std::memcpy(p, vtu.data() + at + mark.size() + 8 + 24 * i, sizeof p);
+      std::uint64_t zbits;
+      std::memcpy(&zbits, &p[2], sizeof zbits);
+      CHECK(p[0] == xy[i][0]);
+      CHECK(p[1] == xy[i][1]);
+      CHECK(zbits == 0);
+    }
+  }
+}

@@ -40,9 +40,16 @@ public:
     std::memcpy(stage_.data() + used_, &v, sizeof v);
     used_ += sizeof v;
   }
-  /// put(p[0]) ... put(p[n - 1]), copied a block at a time (the same bytes and blocks).
+  /// put(p[0]) ... put(p[n - 1]): raw, straight from the array (Sink::write hands a run of 1 MB
+  /// or more to the file without copying it); zlib, copied a block at a time (the same blocks).
   template <class T> void put_all(const T* p, std::size_t n) {
     static_assert(block % sizeof(T) == 0, "whole numbers per block");
+    if (!zlib_) {
+      if (used_) emit_block();
+      s_.write(p, n * sizeof(T));
+      written_ += n * sizeof(T);
+      return;
+    }
     while (n > 0) {
       if (used_ == block) emit_block();
       const std::size_t k = std::min(n, (block - used_) / sizeof(T));
@@ -87,6 +94,20 @@ private:
   std::size_t used_ = 0;
   std::vector<std::uint64_t> sizes_;
 };
+
+// The points' array is x, y, z doubles, point after point, with every z bitwise +0.0.
+bool points_are_xy0(const Mesh& m) {
+  static_assert(sizeof(Point_3) == 3 * sizeof(double), "Point_3 is three doubles");
+  const double* d = reinterpret_cast<const double*>(m.points().data());
+  for (Vertex_index v : m.vertices()) {
+    const Point_3& p = m.point(v);
+    const double* e = d + 3 * static_cast<std::size_t>(v.idx());
+    std::uint64_t z;
+    std::memcpy(&z, e + 2, sizeof z);
+    if (z != 0 || e[0] != p.x() || e[1] != p.y() || !(e[2] == p.z())) return false;
+  }
+  return true;
+}
 
 } // namespace
 
@@ -193,11 +214,18 @@ void write_vtu(Sink& s, const Mesh& m, Vtu_encoding enc) {
   const std::uint64_t data_start = s.position();
   std::vector<std::uint64_t> starts;
   k = 0;
+  // Without removed elements, and with every z exactly +0.0 (the mesher's points), the points'
+  // array holds the x, y, 0 triples in vertex order: written as it is.
+  const bool dense = !m.has_garbage();
   {
     Appended_array a(s, z, nbytes[k++]);
-    for (Vertex_index v : m.vertices()) {
-      const auto& p = m.point(v);
-      a.put(p.x()); a.put(p.y()); a.put(0.0);
+    if (dense && points_are_xy0(m)) {
+      a.put_all(reinterpret_cast<const double*>(m.points().data()), 3 * static_cast<std::size_t>(nv));
+    } else {
+      for (Vertex_index v : m.vertices()) {
+        const auto& p = m.point(v);
+        a.put(p.x()); a.put(p.y()); a.put(0.0);
+      }
     }
     starts.push_back(a.finish());
   }
@@ -218,7 +246,6 @@ void write_vtu(Sink& s, const Mesh& m, Vtu_encoding enc) {
     starts.push_back(a.finish());
   }
   // Without removed faces the faces are 0 .. nf - 1: their maps' arrays are written as they are.
-  const bool dense = !m.has_garbage();
   static_assert(sizeof(int) == sizeof(std::int32_t), "Int32 maps");
   for (auto& ia : ints) {
     Appended_array a(s, z, nbytes[k++]);
