@@ -117,6 +117,11 @@ if(GEARQUAD_BUILD_TOOLS)
   target_include_directories(gearquad_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src) # detail/side_work.h
   find_package(Threads REQUIRED)
   target_link_libraries(gearquad_cli PRIVATE Threads::Threads)
+  # The C++ runtime linked in: one shared library fewer to load and relocate at every start
+  # (gearquad --help 4.1-5.0 -> 3.8 ms CPU); not with the sanitizers, whose runtimes replace parts of it.
+  if(NOT GEARQUAD_SANITIZE)
+    target_link_options(gearquad_cli PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
   add_executable(gearquad_example examples/mesh_and_use_cgal.cpp)
   target_link_libraries(gearquad_example PRIVATE gearquad)
   add_executable(gearquad_example_own_tooth examples/own_tooth_and_area.cpp)
