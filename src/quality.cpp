@@ -3,6 +3,7 @@
 #include "detail/side_work.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -126,6 +127,34 @@ struct Summary_acc {
     while (b + 1 < s.oddy_bins.size() && r.oddy >= s.oddy_bins[b + 1]) ++b;
     ++s.oddy_counts[b];
   }
+  // add() in two parts, for faces measured elsewhere: the order-free part (counts, extremes: a
+  // NaN never replaces the running extreme, so the halves' extremes merge to the same value) per
+  // range of faces, then the sums, which must follow the face order, one face after another.
+  void add_extremes(bool positive, const Quad_quality& r) {
+    if (!positive) ++s.inverted;
+    s.oddy_max = std::max(s.oddy_max, r.oddy);
+    s.scaled_jacobian_min = std::min(s.scaled_jacobian_min, r.scaled_jacobian);
+    s.min_angle_min = std::min(s.min_angle_min, r.min_angle);
+    s.max_angle_max = std::max(s.max_angle_max, r.max_angle);
+    s.aspect_ratio_max = std::max(s.aspect_ratio_max, r.aspect_ratio);
+    std::size_t b = 0;
+    while (b + 1 < s.oddy_bins.size() && r.oddy >= s.oddy_bins[b + 1]) ++b;
+    ++s.oddy_counts[b];
+  }
+  void merge_extremes(const Summary_acc& o) {
+    s.inverted += o.s.inverted;
+    s.oddy_max = std::max(s.oddy_max, o.s.oddy_max);
+    s.scaled_jacobian_min = std::min(s.scaled_jacobian_min, o.s.scaled_jacobian_min);
+    s.min_angle_min = std::min(s.min_angle_min, o.s.min_angle_min);
+    s.max_angle_max = std::max(s.max_angle_max, o.s.max_angle_max);
+    s.aspect_ratio_max = std::max(s.aspect_ratio_max, o.s.aspect_ratio_max);
+    for (std::size_t b = 0; b < s.oddy_counts.size(); ++b) s.oddy_counts[b] += o.s.oddy_counts[b];
+  }
+  void add_sums(double oddy_value, double scaled_jacobian) {
+    oddy.push_back(oddy_value);
+    sum += oddy_value;
+    sj_sum += scaled_jacobian;
+  }
   Quality_summary finish(std::size_t tri, std::size_t other) {
     s.elements = oddy.size();
     s.triangles = tri;
@@ -158,8 +187,10 @@ Quality_summary compute_quality(Mesh& m) {
   // for large meshes: each face's numbers do not depend on the others), then summarized in face
   // order from what was stored (mesh_quads and summarize_quality give the same numbers).
   std::vector<Face_index> faces(m.faces().begin(), m.faces().end());
-  std::vector<char> positive(faces.size(), 0);
+  // Each range's counts and extremes beside its measures (ranges from 0 and from the middle).
+  std::array<Summary_acc, 2> part{Summary_acc(0), Summary_acc(0)};
   auto measure = [&](std::size_t from, std::size_t to) {
+    Summary_acc& acc = part[from == 0 ? 0 : 1];
     for (std::size_t i = from; i < to; ++i) {
       const Face_index f = faces[i];
       std::array<Vec2, 4> q;
@@ -178,23 +209,16 @@ Quality_summary compute_quality(Mesh& m) {
       amin[f] = r.min_angle;
       amax[f] = r.max_angle;
       ar[f] = r.aspect_ratio;
-      positive[i] = left || quad_is_positive(q); // = quad_is_positive(q): see measure_quad
+      acc.add_extremes(left || quad_is_positive(q), r); // = quad_is_positive(q): see measure_quad
     }
   };
   // The calling thread also sums up afterwards: it measures a little less than half.
   const std::size_t n = faces.size();
   detail::split_in_two(0, n / 100 * 45, n, 50000, measure);
   Summary_acc acc(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Face_index f = faces[i];
-    Quad_quality r;
-    r.oddy = M.quality[f];
-    r.scaled_jacobian = sj[f];
-    r.min_angle = amin[f];
-    r.max_angle = amax[f];
-    r.aspect_ratio = ar[f];
-    acc.add(positive[i] != 0, r);
-  }
+  acc.merge_extremes(part[0]);
+  acc.merge_extremes(part[1]);
+  for (std::size_t i = 0; i < n; ++i) acc.add_sums(M.quality[faces[i]], sj[faces[i]]);
   return acc.finish(0, 0);
 }
 
