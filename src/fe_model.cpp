@@ -2,6 +2,7 @@
 #include "gearquad/error.h"
 #include "gearquad/hertz.h"
 #include "gearquad/mesh_checks.h"
+#include "detail/side_work.h"
 
 #include <algorithm>
 #include <cctype>
@@ -278,17 +279,51 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   // Nodes and their numbers.
   const auto node_id = model_node_ids(m, d);
   o += "*NODE, NSET=NALL\n";
-  for (int b = 0; b < 2; ++b) {
+  // Each body's node lines, and its element block with the element numbers, depend on that body
+  // alone: gear 2's are formatted on a second thread while gear 1's are (about half of the deck's
+  // work), then put in their places; the same bytes as one after the other.
+  std::array<std::vector<std::size_t>, 2> elem_id;
+  auto node_lines = [&](int b, std::string& out) {
     const Mesh& mesh = m.body[b].mesh;
     for (Vertex_index v : mesh.vertices()) {
-      put_id(o, node_id[b][v.idx()]);
-      o.append(", ", 2);
-      put_real20(o, mesh.point(v).x());
-      o.append(", ", 2);
-      put_real20(o, mesh.point(v).y());
-      o += '\n';
+      put_id(out, node_id[b][v.idx()]);
+      out.append(", ", 2);
+      put_real20(out, mesh.point(v).x());
+      out.append(", ", 2);
+      put_real20(out, mesh.point(v).y());
+      out += '\n';
     }
+  };
+  auto element_block = [&](int b, std::string& out) {
+    const Mesh& mesh = m.body[b].mesh;
+    out += "*ELEMENT, TYPE=CPE4, ELSET=" + m.body[b].name + "\n";
+    elem_id[b].assign(mesh.number_of_faces() + mesh.number_of_removed_faces(), 0);
+    std::size_t k = num.element_offset[b];
+    for (Face_index f : mesh.faces()) {
+      elem_id[b][f.idx()] = ++k;
+      put_id(out, k);
+      for (Vertex_index v : quad_vertices(mesh, f)) { out.append(", ", 2); put_id(out, node_id[b][v.idx()]); }
+      out += '\n';
+    }
+  };
+  std::string nodes2, elements1, elements2;
+  {
+    const Mesh& m2 = m.body[1].mesh;
+    nodes2.reserve(50 * m2.number_of_vertices());
+    elements2.reserve(40 * m2.number_of_faces());
+    elements1.reserve(40 * m.body[0].mesh.number_of_faces());
+    std::optional<detail::Side_work> second;
+    if (m2.number_of_vertices() >= 1000 && detail::Side_work::parallel())
+      second.emplace(Stage_progress{}, [&](const Stage_progress&) {
+        node_lines(1, nodes2);
+        element_block(1, elements2);
+      });
+    node_lines(0, o);
+    element_block(0, elements1);
+    if (second) second->join(); // its error after this thread's, as one after the other
+    else { node_lines(1, nodes2); element_block(1, elements2); }
   }
+  o += nodes2;
   const Vec2 c1 = m.body[0].pose.centre, c2 = m.body[1].pose.centre;
   auto ref_line = [&](std::size_t id, Vec2 c) {
     o += std::to_string(id) + ", " + real20(c.x) + ", " + real20(c.y) + "\n";
@@ -298,19 +333,8 @@ std::string write_inp(const Fe_model& m, Dialect d) {
   ref_line(num.ref2, c2);
   if (ccx) ref_line(num.rot2, c2);
   // Elements.
-  std::array<std::vector<std::size_t>, 2> elem_id;
-  for (int b = 0; b < 2; ++b) {
-    const Mesh& mesh = m.body[b].mesh;
-    o += "*ELEMENT, TYPE=CPE4, ELSET=" + m.body[b].name + "\n";
-    elem_id[b].assign(mesh.number_of_faces() + mesh.number_of_removed_faces(), 0);
-    std::size_t k = num.element_offset[b];
-    for (Face_index f : mesh.faces()) {
-      elem_id[b][f.idx()] = ++k;
-      put_id(o, k);
-      for (Vertex_index v : quad_vertices(mesh, f)) { o.append(", ", 2); put_id(o, node_id[b][v.idx()]); }
-      o += '\n';
-    }
-  }
+  o += elements1;
+  o += elements2;
   // Sets: per tooth, per boundary curve (and per tooth and curve), rims, contact surfaces.
   for (int b = 0; b < 2; ++b) {
     const Model_body& B = m.body[b];

@@ -66,6 +66,19 @@ TEST_CASE("threads: a pair model on two threads equals the one-thread model, dec
   }
 }
 
+TEST_CASE("threads: the deck formatted on two threads (gear 2's nodes and elements beside gear 1's) is the one-thread deck", "[threads]") {
+  const Job job = read_job(std::string(GEARQUAD_DATA_DIR) + "/paper_pair.toml");
+  const Fe_model m = make_pair_model(job, Model_options{});
+  REQUIRE(m.body[1].mesh.number_of_vertices() >= 1000); // above write_inp's two-thread size
+  for (Dialect d : {Dialect::calculix, Dialect::abaqus}) {
+    const std::string two = with_threads(false, [&] { return write_inp(m, d); });
+    const std::string one = with_threads(true, [&] { return write_inp(m, d); });
+    CHECK(two.size() == one.size());
+    CHECK(two == one);
+    CHECK(two.find("*ELEMENT, TYPE=CPE4, ELSET=" + m.body[1].name) != std::string::npos);
+  }
+}
+
 TEST_CASE("threads: the pair model's errors are those of one thread", "[threads]") {
   Job job = read_job(GEARQUAD_DATA_DIR "/paper_pair.toml");
   Model_options o;
