@@ -61,11 +61,17 @@ struct Msh_layout {
       for (auto e : kv.second) { c.box.add(m.point(m.vertex(e, 0))); c.box.add(m.point(m.vertex(e, 1))); }
       elements += kv.second.size();
     }
+    // A surface's box from each of its vertices once (most are corners of four of its faces):
+    // min and max keep the first of equal values, and a vertex's repeats come after its first
+    // use, so the same box. seen[v] is the last surface that added v.
+    std::vector<int> seen(m.number_of_vertices() + m.number_of_removed_vertices(), 0);
     int stag = 1;
     for (auto& kv : faces_of) {
       Entity& sf = surfaces[kv.first];
       sf.tag = stag++;
-      for (auto f : kv.second) for (auto v : quad(m, f)) sf.box.add(m.point(v));
+      for (auto f : kv.second)
+        for (auto v : quad(m, f))
+          if (seen[v.idx()] != sf.tag) { seen[v.idx()] = sf.tag; sf.box.add(m.point(v)); }
       elements += kv.second.size();
     }
   }
@@ -116,10 +122,21 @@ void write_msh(Sink& s, const Mesh& m, bool binary) {
     // All nodes in the first surface's block: gmsh needs each node in one entity only.
     for (std::size_t v : {std::size_t(1), std::size_t(nv), std::size_t(1), std::size_t(nv)}) put_bin<std::size_t>(s, v);
     put_bin<int>(s, 2); put_bin<int>(s, 1); put_bin<int>(s, 0); put_bin<std::size_t>(s, nv);
-    for (std::size_t i = 1; i <= nv; ++i) put_record<std::size_t, 1>(s, {i});
-    for (Vertex_index v : m.vertices()) {
-      const auto& p = m.point(v);
-      put_record<double, 3>(s, {p.x(), p.y(), 0.0});
+    {
+      std::size_t tags[512]; // 4 KB of node tags at a time
+      for (std::size_t i = 1; i <= nv;) {
+        std::size_t k = 0;
+        for (; k < 512 && i <= nv; ++k) tags[k] = i++;
+        s.write(tags, k * sizeof tags[0]);
+      }
+    }
+    if (!m.has_garbage() && points_are_xy0(m)) { // the points' array is the records (as in write_vtu)
+      s.write(m.points().data(), static_cast<std::size_t>(nv) * 3 * sizeof(double));
+    } else {
+      for (Vertex_index v : m.vertices()) {
+        const auto& p = m.point(v);
+        put_record<double, 3>(s, {p.x(), p.y(), 0.0});
+      }
     }
     o << "\n$EndNodes\n$Elements\n";
     for (std::size_t v : {nblocks, L.elements, std::size_t(1), L.elements}) put_bin<std::size_t>(s, v);

@@ -95,20 +95,6 @@ private:
   std::vector<std::uint64_t> sizes_;
 };
 
-// The points' array is x, y, z doubles, point after point, with every z bitwise +0.0.
-bool points_are_xy0(const Mesh& m) {
-  static_assert(sizeof(Point_3) == 3 * sizeof(double), "Point_3 is three doubles");
-  const double* d = reinterpret_cast<const double*>(m.points().data());
-  for (Vertex_index v : m.vertices()) {
-    const Point_3& p = m.point(v);
-    const double* e = d + 3 * static_cast<std::size_t>(v.idx());
-    std::uint64_t z;
-    std::memcpy(&z, e + 2, sizeof z);
-    if (z != 0 || e[0] != p.x() || e[1] != p.y() || !(e[2] == p.z())) return false;
-  }
-  return true;
-}
-
 } // namespace
 
 bool zlib_available() {
