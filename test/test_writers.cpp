@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -329,4 +330,69 @@ TEST_CASE("writers: the raw .vtu's points are x, y, +0 whatever z the mesh's poi
       CHECK(zbits == 0);
     }
   }
+}
+
+TEST_CASE("writers: the binary .msh's surface boxes are the teeth's and its node records x, y, +0 whatever z is", "[writers]") {
+  // write_msh takes each surface's box from each vertex once and writes the points' array as the
+  // node records when every z is +0.0: the boxes must still be those of all corners of the
+  // tooth's faces (with the box skipping the vertices of the previous tooth's faces they shrank),
+  // and a point with z 1.0 still gives a record with z +0 (with the fast path forced it did not).
+  Base_mesh bm = make_base_mesh(make_section(make_rack_tooth(gq_test::paper_gear()), 3), Seeding_options{});
+  Mesh& m = bm.mesh;
+  const Gear_maps M = gear_maps(m, "test");
+  std::map<int, std::array<double, 4>> box; // tooth: x0 y0 x1 y1
+  for (Face_index f : m.faces()) {
+    auto it = box.emplace(M.tooth[f], std::array<double, 4>{1e300, 1e300, -1e300, -1e300}).first;
+    for (Vertex_index v : quad_vertices(m, f)) {
+      const Point_3& p = m.point(v);
+      it->second = {std::min(it->second[0], p.x()), std::min(it->second[1], p.y()), std::max(it->second[2], p.x()),
+                    std::max(it->second[3], p.y())};
+    }
+  }
+  REQUIRE(box.size() == 3);
+  const Vertex_index lifted(17);
+  m.point(lifted) = Point_3(m.point(lifted).x(), m.point(lifted).y(), 1.0);
+  const std::string msh = mesh_msh(m, true);
+  auto read = [&](std::size_t& at, auto& v) { std::memcpy(&v, msh.data() + at, sizeof v); at += sizeof v; };
+  std::size_t at = msh.find("$Entities\n");
+  REQUIRE(at != std::string::npos);
+  at += 10;
+  std::size_t counts[4];
+  for (auto& c : counts) read(at, c);
+  REQUIRE(counts[2] == 3);
+  auto entity = [&](std::array<double, 6>& b) {
+    int tag;
+    std::size_t n, nb;
+    int phys[2];
+    read(at, tag);
+    for (double& x : b) read(at, x);
+    read(at, n);
+    read(at, phys[0]);
+    read(at, phys[1]);
+    read(at, nb);
+  };
+  std::array<double, 6> b;
+  for (std::size_t i = 0; i < counts[1]; ++i) entity(b);
+  for (const auto& kv : box) { // surfaces in tooth order, as the map's
+    entity(b);
+    CHECK(b[0] == kv.second[0]);
+    CHECK(b[1] == kv.second[1]);
+    CHECK(b[3] == kv.second[2]);
+    CHECK(b[4] == kv.second[3]);
+  }
+  at = msh.find("$Nodes\n");
+  REQUIRE(at != std::string::npos);
+  at += 7 + 4 * sizeof(std::size_t) + 3 * sizeof(int) + sizeof(std::size_t); // block counts, block header
+  const std::size_t nv = m.number_of_vertices();
+  at += nv * sizeof(std::size_t); // node tags
+  std::size_t nonzero = 0;
+  for (std::size_t i = 0; i < nv; ++i) {
+    double p[3];
+    std::memcpy(p, msh.data() + at + 24 * i, sizeof p);
+    std::uint64_t z;
+    std::memcpy(&z, &p[2], sizeof z);
+    nonzero += z != 0;
+    if (i == lifted.idx()) { CHECK(p[0] == m.point(lifted).x()); CHECK(p[1] == m.point(lifted).y()); }
+  }
+  CHECK(nonzero == 0);
 }
