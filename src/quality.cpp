@@ -212,9 +212,9 @@ Quality_summary compute_quality(Mesh& m) {
       acc.add_extremes(left || quad_is_positive(q), r); // = quad_is_positive(q): see measure_quad
     }
   };
-  // The calling thread also sums up afterwards: it measures a little less than half.
+  // Half each: the sums afterwards are all that is left of the summary (a few instructions a face).
   const std::size_t n = faces.size();
-  detail::split_in_two(0, n / 100 * 45, n, 50000, measure);
+  detail::split_in_two(0, n / 2, n, 50000, measure);
   Summary_acc acc(n);
   acc.merge_extremes(part[0]);
   acc.merge_extremes(part[1]);
