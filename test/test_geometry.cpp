@@ -2,6 +2,11 @@
 
 #include "gearquad/error.h"
 #include "gearquad/section.h"
+#include "../src/detail/pair_geometry.h" // the pair analysis' flank views (internal)
+
+#include <algorithm>
+#include <cstring>
+#include <random>
 
 using namespace gearquad;
 using Catch::Matchers::WithinAbs;
@@ -394,4 +399,31 @@ TEST_CASE("geometry: a slightly undercut flank meets its involute just above the
   }
   CHECK(norm(t.curve(Boundary_curve::right_profile).end() - t.curve(Boundary_curve::right_fillet).start()) < 1e-9);
   CHECK(check_tooth_simple(t).empty());
+}
+
+TEST_CASE("geometry: the pair analysis' flank views give the curve's own samples through their memo", "[geometry]") {
+  // Flank_view memoizes c->sample(t) by t's bits in a direct-mapped table of 512 slots: 20,000
+  // parameters in random order, each asked several times, collide in every slot. Each answer
+  // must be the curve's own sample, mirrored for the coast side (with the slot's key unchecked,
+  // most were another parameter's).
+  const Tooth t = make_rack_tooth(gq_test::paper_gear());
+  for (const bool mirror : {false, true}) {
+    const Curve& c = t.curve(mirror ? Boundary_curve::left_profile : Boundary_curve::right_profile);
+    const detail::Flank_view view(c, mirror, 48);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<double> ts(20000);
+    for (double& x : ts) x = u(rng);
+    std::size_t differ = 0;
+    for (int round = 0; round < 3; ++round) {
+      std::shuffle(ts.begin(), ts.end(), rng);
+      for (double x : ts) {
+        Curve_sample want = c.sample(x);
+        if (mirror) { want.point.x = -want.point.x; want.tangent.x = -want.tangent.x; }
+        const Curve_sample got = view.sample(x);
+        differ += std::memcmp(&got, &want, sizeof got) != 0;
+      }
+    }
+    CHECK(differ == 0);
+  }
 }

@@ -55,6 +55,9 @@ struct Flank_view {
   std::vector<Vec2> scan;  // point at t = i / Mesh_geometry::scan_n (touch()'s first scan)
   double reach = 0;        // every point of the flank lies within this distance of one of pts
   static constexpr int N = 64;
+  static constexpr std::size_t memo_size = 512;
+  struct Memo { std::uint64_t key = 0; bool set = false; Curve_sample s; };
+  mutable std::vector<Memo> memo_ = std::vector<Memo>(memo_size);
 
   Flank_view(const Curve& curve, bool mirror, int scan_n) : c(&curve), sx(mirror ? -1.0 : 1.0) {
     tab.resize(N + 1);
@@ -74,8 +77,22 @@ struct Flank_view {
       if (!(tab[i] < tab[i - 1]))
         throw Error("pair analysis: a profile's radius does not fall monotonically from the tip to the root");
   }
+  // c->sample(t), memoized by t's exact bits (a direct-mapped cache, the newest kept): the
+  // sweeps come back to the same flank parameters (bisections from the same grid points, the
+  // same pair at the same rotation in the loaded and unloaded sweeps). The same doubles.
+  Curve_sample raw(double t) const {
+    std::uint64_t k;
+    std::memcpy(&k, &t, sizeof k);
+    Memo& m = memo_[(k ^ (k >> 29) ^ (k >> 47)) & (memo_size - 1)];
+    if (!m.set || m.key != k) {
+      m.s = c->sample(t);
+      m.key = k;
+      m.set = true;
+    }
+    return m.s;
+  }
   Curve_sample sample(double t) const {
-    Curve_sample s = c->sample(t);
+    Curve_sample s = raw(t);
     s.point.x *= sx;
     s.tangent.x *= sx;
     return s;
@@ -96,7 +113,7 @@ struct Flank_view {
     double t = a + (b - a) * (tab[i] - r) / std::max(1e-300, tab[i] - tab[i + 1]);
     const double L = c->length();
     for (int it = 0; it < 60; ++it) {
-      const Curve_sample s = c->sample(t);
+      const Curve_sample s = raw(t);
       const double rr = norm(s.point);
       const double f = rr - r;
       if (f > 0) a = t; else b = t;
