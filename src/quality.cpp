@@ -3,6 +3,7 @@
 #include "detail/side_work.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -10,7 +11,15 @@
 namespace gearquad {
 
 
-Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
+namespace {
+
+// quad_quality, and whether its corner determinants already show every corner turning left
+// (then quad_is_positive(q) is true). Corner k's cross(a, b) is the orientation determinant of
+// (q[k-1], q[k], q[k+1]) up to a cyclic shift of its points, which keeps its exact value; in
+// doubles it is far past its rounding beyond 1e-12 of its terms' sum (a few units of 1e-16 of
+// that sum, with or without a fused multiply-add), as in quad_is_positive's own filter. Below
+// that, or near underflow or overflow, `left` is false and the exact predicate decides.
+Quad_quality measure_quad(const std::array<Vec2, 4>& q, bool& left) {
   Quad_quality r;
   r.oddy = 0.0;
   r.scaled_jacobian = std::numeric_limits<double>::infinity();
@@ -18,7 +27,7 @@ Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
   r.max_angle = 0.0;
   double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
   double cr[4], dt[4];
-  bool all_left = true;
+  bool all_left = true, certain = true;
   // Corner k's second edge is corner k-1's first reversed: the same length (the squares of exact
   // negatives), so each edge's root is taken once.
   double len[4];
@@ -30,6 +39,8 @@ Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
     r.scaled_jacobian = std::min(r.scaled_jacobian, cross(a, b) / (la * lb));
     cr[k] = cross(a, b);
     dt[k] = dot(a, b);
+    const double terms = std::abs(a.x * b.y) + std::abs(a.y * b.x);
+    certain = certain && terms > 1e-280 && terms < 1e280 && cr[k] > 1e-12 * terms;
     all_left = all_left && cr[k] > 0.0;
     lmin = std::min(lmin, la);
     lmax = std::max(lmax, la);
@@ -64,7 +75,15 @@ Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
     if (!not_min[k]) r.min_angle = std::min(r.min_angle, ang);
     if (!not_max[k]) r.max_angle = std::max(r.max_angle, ang);
   }
+  left = certain;
   return r;
+}
+
+} // namespace
+
+Quad_quality quad_quality(const std::array<Vec2, 4>& q) {
+  bool left;
+  return measure_quad(q, left);
 }
 
 std::vector<std::array<Vec2, 4>> mesh_quads(const Mesh& m) {
@@ -108,6 +127,34 @@ struct Summary_acc {
     while (b + 1 < s.oddy_bins.size() && r.oddy >= s.oddy_bins[b + 1]) ++b;
     ++s.oddy_counts[b];
   }
+  // add() in two parts, for faces measured elsewhere: the order-free part (counts, extremes: a
+  // NaN never replaces the running extreme, so the halves' extremes merge to the same value) per
+  // range of faces, then the sums, which must follow the face order, one face after another.
+  void add_extremes(bool positive, const Quad_quality& r) {
+    if (!positive) ++s.inverted;
+    s.oddy_max = std::max(s.oddy_max, r.oddy);
+    s.scaled_jacobian_min = std::min(s.scaled_jacobian_min, r.scaled_jacobian);
+    s.min_angle_min = std::min(s.min_angle_min, r.min_angle);
+    s.max_angle_max = std::max(s.max_angle_max, r.max_angle);
+    s.aspect_ratio_max = std::max(s.aspect_ratio_max, r.aspect_ratio);
+    std::size_t b = 0;
+    while (b + 1 < s.oddy_bins.size() && r.oddy >= s.oddy_bins[b + 1]) ++b;
+    ++s.oddy_counts[b];
+  }
+  void merge_extremes(const Summary_acc& o) {
+    s.inverted += o.s.inverted;
+    s.oddy_max = std::max(s.oddy_max, o.s.oddy_max);
+    s.scaled_jacobian_min = std::min(s.scaled_jacobian_min, o.s.scaled_jacobian_min);
+    s.min_angle_min = std::min(s.min_angle_min, o.s.min_angle_min);
+    s.max_angle_max = std::max(s.max_angle_max, o.s.max_angle_max);
+    s.aspect_ratio_max = std::max(s.aspect_ratio_max, o.s.aspect_ratio_max);
+    for (std::size_t b = 0; b < s.oddy_counts.size(); ++b) s.oddy_counts[b] += o.s.oddy_counts[b];
+  }
+  void add_sums(double oddy_value, double scaled_jacobian) {
+    oddy.push_back(oddy_value);
+    sum += oddy_value;
+    sj_sum += scaled_jacobian;
+  }
   Quality_summary finish(std::size_t tri, std::size_t other) {
     s.elements = oddy.size();
     s.triangles = tri;
@@ -140,8 +187,10 @@ Quality_summary compute_quality(Mesh& m) {
   // for large meshes: each face's numbers do not depend on the others), then summarized in face
   // order from what was stored (mesh_quads and summarize_quality give the same numbers).
   std::vector<Face_index> faces(m.faces().begin(), m.faces().end());
-  std::vector<char> positive(faces.size(), 0);
+  // Each range's counts and extremes beside its measures (ranges from 0 and from the middle).
+  std::array<Summary_acc, 2> part{Summary_acc(0), Summary_acc(0)};
   auto measure = [&](std::size_t from, std::size_t to) {
+    Summary_acc& acc = part[from == 0 ? 0 : 1];
     for (std::size_t i = from; i < to; ++i) {
       const Face_index f = faces[i];
       std::array<Vec2, 4> q;
@@ -153,29 +202,23 @@ Quality_summary compute_quality(Mesh& m) {
         ++k;
         h = m.next(h);
       } while (h != h0);
-      const Quad_quality r = quad_quality(q);
+      bool left;
+      const Quad_quality r = measure_quad(q, left);
       M.quality[f] = r.oddy;
       sj[f] = r.scaled_jacobian;
       amin[f] = r.min_angle;
       amax[f] = r.max_angle;
       ar[f] = r.aspect_ratio;
-      positive[i] = quad_is_positive(q);
+      acc.add_extremes(left || quad_is_positive(q), r); // = quad_is_positive(q): see measure_quad
     }
   };
-  // The calling thread also sums up afterwards: it measures a little less than half.
+  // Half each: the sums afterwards are all that is left of the summary (a few instructions a face).
   const std::size_t n = faces.size();
-  detail::split_in_two(0, n / 100 * 45, n, 50000, measure);
+  detail::split_in_two(0, n / 2, n, 50000, measure);
   Summary_acc acc(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Face_index f = faces[i];
-    Quad_quality r;
-    r.oddy = M.quality[f];
-    r.scaled_jacobian = sj[f];
-    r.min_angle = amin[f];
-    r.max_angle = amax[f];
-    r.aspect_ratio = ar[f];
-    acc.add(positive[i] != 0, r);
-  }
+  acc.merge_extremes(part[0]);
+  acc.merge_extremes(part[1]);
+  for (std::size_t i = 0; i < n; ++i) acc.add_sums(M.quality[faces[i]], sj[faces[i]]);
   return acc.finish(0, 0);
 }
 
