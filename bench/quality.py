@@ -255,7 +255,7 @@ def random_runs(folder):
         w = max(range(cells), key=lambda k: arr["oddy"][k])
         design, gear = run_dir.split("_")[:2]
         rows.append(dict(design=int(design), gear=int(gear), auto="counts_per_nseg" not in job,
-                         smoothed="[smoothing]" in job, z=int(re.search(r"z = (\d+)", rep["tooth"]).group(1)) if re.search(r"z = (\d+)", str(rep.get("tooth"))) else 0,
+                         smoothed=isinstance(rep.get("smoothing"), dict), table="[smoothing]" in job, z=int(re.search(r"z = (\d+)", rep["tooth"]).group(1)) if re.search(r"z = (\d+)", str(rep.get("tooth"))) else 0,
                          nseg=rep["nseg"], elements=cells, oddy_max=rep["quality"]["oddy_max"],
                          oddy_avg=rep["quality"]["oddy_avg"], sj_min=rep["quality"]["scaled_jacobian_min"],
                          worst_class=element_class(arr["transition"][w], arr["level"][w]),
@@ -268,8 +268,9 @@ def random_report(folder, worst):
     """Issue 11's random goal on a kept sweep: percentiles per group, the worst runs of the
     automatic counts, and the class of the worst element of every run above f_O max 10."""
     rows = random_runs(folder)
-    groups = [("automatic counts", lambda r: r["auto"]), ("  smoothed", lambda r: r["auto"] and r["smoothed"]),
-              ("  unsmoothed (no [smoothing])", lambda r: r["auto"] and not r["smoothed"]),
+    groups = [("automatic counts", lambda r: r["auto"]), ("  with [smoothing]", lambda r: r["auto"] and r["table"]),
+              ("  without [smoothing]", lambda r: r["auto"] and not r["table"]),
+              ("  unsmoothed", lambda r: r["auto"] and not r["smoothed"]),
               ("the paper's counts", lambda r: not r["auto"])]
     md = ["| runs | count | f_O max median / 90th / 99th / largest | f_O avg median / 90th / 99th | smallest SJ |",
           "|---|---|---|---|---|"]

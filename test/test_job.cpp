@@ -294,3 +294,19 @@ TEST_CASE("job: the smoothing's global phase and relaxation are read from the jo
   CHECK(d.smoothing.global_steps == Smoothing_options{}.global_steps);
   CHECK(d.smoothing.relaxation == 0.0);
 }
+
+TEST_CASE("job: a job without a smoothing table gets the default smoothing", "[job]") {
+  // Unsmoothed template-1 pieces made most of the random designs' worst meshes (README, "Mesh
+  // quality"): smoothing is on unless the job asks for none (sweeps = 0).
+  const std::string g = "[gear1]\nmodule = 2\nteeth = 30\n";
+  const Job d = read_job(write_job("smoothing_absent", g));
+  CHECK(d.smoothing_enabled);
+  const Smoothing_options defaults;
+  CHECK(d.smoothing.sweeps == defaults.sweeps);
+  CHECK(d.smoothing.power == defaults.power);
+  CHECK(d.smoothing.boundary == Boundary_motion::slide);
+  CHECK(d.smoothing.global_steps == defaults.global_steps);
+  const Job off = read_job(write_job("smoothing_off", g + "[smoothing]\nsweeps = 0\n"));
+  CHECK(off.smoothing_enabled);
+  CHECK(off.smoothing.sweeps == 0);
+}

@@ -63,7 +63,7 @@ struct Job {
   double poisson_ratio = 0.3;
   Seeding_options seeding;
   Refinement_spec refinement;
-  bool smoothing_enabled = false; ///< [smoothing] present
+  bool smoothing_enabled = false; ///< read_job: always (the default smoothing without [smoothing]; sweeps = 0: none)
   Smoothing_options smoothing;
   Model_spec model;
 };

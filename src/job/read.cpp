@@ -221,9 +221,12 @@ Job read_job(const std::string& path) {
       get(*md, "model", "contact_elements", job.model.contact_elements, 0, 100,
           "elements across the contact width; 0 turns it off");
     }
+    // Smoothing is on unless the job says `sweeps = 0`: without it the template-1 pieces keep
+    // the patch map's centres, which on random designs made 13 of the 14 meshes above f_O 10
+    // (README, "Mesh quality"). A job without [smoothing] gets the default smoothing.
+    job.smoothing_enabled = true;
     if (const auto* sm = find_key(root, "smoothing")) {
       check_keys(*sm, "smoothing", {"sweeps", "tolerance", "boundary", "power", "relaxation", "global_steps", "global_tolerance"});
-      job.smoothing_enabled = true;
       get(*sm, "smoothing", "sweeps", job.smoothing.sweeps, 0, max_sweeps,
           "each sweep moves every free node once; the paper uses 10");
       get(*sm, "smoothing", "tolerance", job.smoothing.tolerance, at_least_zero(1.0, ""),
