@@ -103,3 +103,31 @@ TEST_CASE("quality: the benchmark's tooth families mesh validly within their mea
     CHECK(run.quality.scaled_jacobian_min > c.min_sj);
   }
 }
+
+TEST_CASE("quality: a random design's job without a smoothing table is smoothed by default", "[quality]") {
+  // Design 203 of scripts/robustness_sweep.py --seed 1, gear 2 (z 16, nseg 2, Table 3's circles
+  // scaled): without smoothing its template-1 pieces kept the patch map's centres, f_O max 28.2
+  // and smallest scaled Jacobian 0.26 (the worst of the sample's 80 automatic-count runs); with
+  // the default smoothing 2.16 and 0.736 (README, "Mesh quality").
+  const std::string gear = "module = 1.844\npressure_angle = 17.76\ndedendum_coef = 1.393\n"
+                           "fillet_radius_coef = [0.199, 0.163]\nfacewidth = 20.0\n";
+  std::string text = "[gear1]\n" + gear + "teeth = 9\naddendum_coef = 1.111\nprofile_shift = 0.205\n" +
+                     "[gear2]\n" + gear + "teeth = 16\naddendum_coef = 1.301\nprofile_shift = -0.041\nthinning = 0.0208\n" +
+                     "[section]\nteeth = 2\n[pair]\ncentre_distance = 23.3359609913\ntorque = 68.007\n" +
+                     "[mesh]\nnseg = 2\n[refinement]\ncontact = \"pitch_point\"\n";
+  const char* areas[][4] = {{"RA1", "Q", "0.0", "0.461"}, {"RA2", "Q", "0.0", "0.8298"}, {"RA3", "T", "0.1844", "0.461"},
+                            {"RA4", "T", "0.1844", "0.922"}, {"RA5", "C", "0.1844", "0.461"}, {"RA6", "C", "0.1844", "0.922"}};
+  for (int k = 0; k < 6; ++k)
+    text += std::string("[[refinement.area]]\nname = \"") + areas[k][0] + "\"\nbase = \"" + areas[k][1] + "\"\noffset = " +
+            areas[k][2] + "\nradius = " + areas[k][3] + "\nlevel = " + (k % 2 ? "2" : "3") + "\n";
+  const std::string path = gq_test::temp_dir("random_203") + "/job.toml";
+  std::ofstream(path) << text;
+  const Job job = read_job(path);
+  Run_options o;
+  o.gear = 2;
+  const Mesh_run run = run_mesh(job, o);
+  REQUIRE(run.smoothing);
+  CHECK(run.mesh().number_of_faces() == 685);
+  CHECK(run.quality.oddy_max < 2.5);
+  CHECK(run.quality.scaled_jacobian_min > 0.7);
+}
