@@ -133,6 +133,7 @@ TEST_CASE("pipeline: a base mesh that folds at the nseg asked is made one nseg f
   Job job = read_job(GEARQUAD_DATA_DIR "/../test/robustness/patch_e_folds_nseg1_z7_sp22_d0_mesh2.toml");
   const Tooth tooth = make_tooth(job, 2);
   REQUIRE(job.seeding.nseg == 1);
+  job.seeding.min_automatic_nseg = 1; // nseg 1 as asked (the scheme's default seeds it as 2: no fold)
   CHECK_THROWS_AS(make_base_mesh(make_section(tooth, job.section_teeth), job.seeding), Patch_fold_error);
   Run_options o;
   o.gear = 2;
