@@ -289,12 +289,6 @@ Seeds seed_curves(const Decomposition& d, const Seeding_options& o, bool shared)
   if (o.explicit_divisions) return explicit_seeds(o, shared);
   if (o.nseg < 1) throw Error("nseg = " + std::to_string(o.nseg) + ": use at least 1");
   const auto& given = o.counts_per_nseg;
-  const bool automatic = given.II == 0 && given.III == 0 && given.IV == 0 && given.V == 0;
-  if (automatic && o.nseg < o.min_automatic_nseg) { // Seeding_options::min_automatic_nseg
-    Seeding_options finer = o;
-    finer.nseg = o.min_automatic_nseg;
-    return seed_curves(d, finer, shared);
-  }
   for (auto [name, k] : {std::pair<const char*, int>{"II", given.II}, {"III", given.III}, {"IV", given.IV}, {"V", given.V}})
     if (k < 0)
       throw Error(std::string("mesh: counts_per_nseg ") + name + " = " + std::to_string(k) +

@@ -89,7 +89,6 @@ TEST_CASE("base mesh: the area converges to the exact section area as nseg grows
   for (int nseg : {1, 2, 4, 8, 16}) {
     Seeding_options o;
     o.nseg = nseg;
-    o.min_automatic_nseg = 1; // nseg 1 as asked (the scheme's default seeds it as 2)
     const double err = std::abs(mesh_area(make_base_mesh(s, o).mesh) - exact);
     CHECK(err < prev_err);
     prev_err = err;

@@ -21,7 +21,6 @@ namespace {
 Base_mesh base_of(const Rack_gear_params& p, int teeth, int nseg) {
   Seeding_options o;
   o.nseg = nseg;
-  o.min_automatic_nseg = 1; // nseg as the tests say (the scheme's default seeds nseg 1 as 2)
   return make_base_mesh(make_section(make_rack_tooth(p), teeth), o);
 }
 

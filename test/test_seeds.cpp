@@ -115,8 +115,7 @@ TEST_CASE("seeds: the automatic scheme satisfies R1-R8 over a sweep of gears", "
                   CHECK(s.t[c].back() == 1.0);
                   for (int i = 0; i < s.n(c); ++i) CHECK(s.t[c][i + 1] > s.t[c][i]);
                 }
-                // I-U at nseg, at least Seeding_options::min_automatic_nseg (the scheme's own counts)
-                for (int c : {1, 2, 7, 8, 13, 14, 16, 22, 23}) CHECK(s.n(c) == std::max(nseg, o.min_automatic_nseg));
+                for (int c : {1, 2, 7, 8, 13, 14, 16, 22, 23}) CHECK(s.n(c) == nseg);
                 ++seeded;
               }
   CHECK(seeded > 500);
@@ -236,7 +235,7 @@ TEST_CASE("seeds: the automatic counts are bounded by the element size across th
       const double hA = (L(18) + L(4)) / (2 * g.seeds.n(18)), hB = (L(19) + L(5)) / (2 * g.seeds.n(19));
       const double cap = std::max(std::ceil(o.max_aspect * L(3) / hA), std::ceil(o.max_aspect * L(6) / hB));
       CHECK(g.seeds.n(3) <= cap);
-      const double hC = (L(2) + L(16)) / (2 * std::max(nseg, o.min_automatic_nseg)); // the nseg seeded
+      const double hC = (L(2) + L(16)) / (2 * nseg);
       CHECK(g.seeds.n(18) <= std::ceil(o.max_aspect * L(18) / hC));
     }
   // The paper's tooth is far below the caps: its counts are the scheme's own (README).
@@ -326,25 +325,4 @@ TEST_CASE("seeds: the rim patches of a small pinion are graded towards the rim",
   o.counts_per_nseg = {2, 2, 6, 1};
   const Base_mesh u = make_base_mesh(make_section(make_rack_tooth(p), 2), o);
   CHECK_THAT(segment(u, 11, true) / segment(u, 11, false), WithinAbs(1.0, 1e-9));
-}
-
-// Random design 472 of scripts/robustness_sweep.py --seed 17, gear 1 (z 56, x 0.62, nseg 1): at
-// nseg 1 patches C-H are one element across, and E's corner at Q11 is nearly straight (base f_O
-// 21.9; refined and smoothed 20.0, average 3.57). The scheme's own counts seed nseg 2 there.
-TEST_CASE("seeds: the automatic scheme seeds at least nseg 2, given counts keep nseg 1", "[seeds]") {
-  const Section section = make_section(make_rack_tooth(rack(0.637, 56, 13.18, 12.87, 0.184, 0.184, 0.853, 1.399, 0.622, 0)), 1);
-  Seeding_options o;
-  o.nseg = 1;
-  Base_mesh own = make_base_mesh(section, o);
-  for (int c : {1, 2, 7, 8, 13, 14, 16, 22, 23}) CHECK(own.report.divisions[c] == 2);
-  const Quality_summary q = compute_quality(own.mesh);
-  CHECK(q.oddy_max < 6); // 21.9 at nseg 1
-  o.min_automatic_nseg = 1;
-  Base_mesh asked = make_base_mesh(section, o);
-  CHECK(asked.report.divisions[1] == 1);
-  CHECK(compute_quality(asked.mesh).oddy_max > 20);
-  o.min_automatic_nseg = 2;
-  o.counts_per_nseg = {2, 2, 6, 1}; // the paper's counts: nseg as asked
-  const Base_mesh paper = make_base_mesh(section, o);
-  for (int c : {1, 2, 7, 8, 13, 14, 16, 22, 23}) CHECK(paper.report.divisions[c] == 1);
 }

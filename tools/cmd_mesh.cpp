@@ -273,7 +273,7 @@ nlohmann::ordered_json mesh_report(const Meshed& m, const Checked& c, const std:
       r["smoothing"]["oddy_max_after_global"] = s.oddy_max_global;
     }
   }
-  else r["smoothing"] = no_smooth ? "off (--no-smooth)" : "no [smoothing] in the job";
+  else r["smoothing"] = no_smooth ? "off (--no-smooth)" : "off";
   // The paper's comparison (§5): Argyris f_O over ours, at about the same number of elements.
   if (m.want_comparison)
     r["comparison"] = {{"argyris", {{"elements", m.argyris->number_of_faces()}, {"nodes", m.argyris->number_of_vertices()},

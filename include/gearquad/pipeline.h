@@ -24,7 +24,7 @@ struct Run_options {
   int teeth = 0;        ///< section teeth, 0 = the job's
   int nseg = 0;         ///< 0 = the job's seeding
   bool refine = true;   ///< run refinement when the job has areas
-  bool smooth = true;   ///< run smoothing when the job has [smoothing]
+  bool smooth = true;   ///< run smoothing unless the job turns it off (`[smoothing] sweeps = 0`)
   Stage_progress progress; ///< optional
 };
 

@@ -40,12 +40,6 @@ struct Seeding_options {
   /// allocated, with the estimate in the message. The pipeline holds about 1.6 kB per element
   /// (mesh, property maps, refinement, quality, comparison): 10^7 elements is about 16 GB.
   double max_elements = 1e7;
-  /// The scheme's own counts (no counts_per_nseg) seed at least this nseg: at nseg 1 patches C-H
-  /// are one element across, whose corners at Q11/Q12 or Q13 are nearly straight on many teeth
-  /// (base f_O up to 22, and slivers where Table 3's circles refine inside them). Random designs
-  /// (seed 17): the 28 nseg-1 runs at nseg 2 have f_O max largest 20.0 -> 4.4, average median
-  /// 0.89 -> 0.45 (README, "Mesh quality"). Given counts (the paper's) keep nseg as asked.
-  int min_automatic_nseg = 2;
 };
 
 /// The seeds of every curve: t in [0, 1] along the curve's own direction, t[0] = 0, t[n] = 1.
