@@ -83,14 +83,22 @@ endif()
 # (test/robustness/known/ keeps open reproducers outside ctest).
 # robustness_regressions replays every reproducer in test/robustness/ and checks its outcome.
 if(GEARQUAD_BUILD_TOOLS AND Python3_Interpreter_FOUND)
+  # Under the sanitizers the per-run address-space limit would keep ASan from reserving its
+  # shadow memory (every run "crashes" at start-up), and runs are several times slower.
+  set(_sweep_args --timeout 60)
+  set(_sweep_ctest_timeout 600)
+  if(GEARQUAD_SANITIZE)
+    set(_sweep_args --timeout 600 --mem-gb 40000)
+    set(_sweep_ctest_timeout 5400)
+  endif()
   add_test(NAME robustness_sample
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/robustness_sweep.py --gearquad $<TARGET_FILE:gearquad_cli>
-                   --designs 300 --seed 1 --jobs 2 --timeout 60 --check
+                   --designs 300 --seed 1 --jobs 2 --check ${_sweep_args}
                    --out ${CMAKE_CURRENT_BINARY_DIR}/robustness_sample)
-  set_tests_properties(robustness_sample PROPERTIES TIMEOUT 600)
+  set_tests_properties(robustness_sample PROPERTIES TIMEOUT ${_sweep_ctest_timeout})
   add_test(NAME robustness_regressions
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/robustness_sweep.py --gearquad $<TARGET_FILE:gearquad_cli>
-                   --replay ${CMAKE_CURRENT_SOURCE_DIR}/robustness --timeout 60
+                   --replay ${CMAKE_CURRENT_SOURCE_DIR}/robustness ${_sweep_args}
                    --out ${CMAKE_CURRENT_BINARY_DIR}/robustness_regressions)
-  set_tests_properties(robustness_regressions PROPERTIES TIMEOUT 600)
+  set_tests_properties(robustness_regressions PROPERTIES TIMEOUT ${_sweep_ctest_timeout})
 endif()
