@@ -114,18 +114,8 @@ struct Summary_acc {
   }
   void add(const std::array<Vec2, 4>& q, const Quad_quality& r) { add(quad_is_positive(q), r); }
   void add(bool positive, const Quad_quality& r) {
-    if (!positive) ++s.inverted;
-    oddy.push_back(r.oddy);
-    sum += r.oddy;
-    sj_sum += r.scaled_jacobian;
-    s.oddy_max = std::max(s.oddy_max, r.oddy);
-    s.scaled_jacobian_min = std::min(s.scaled_jacobian_min, r.scaled_jacobian);
-    s.min_angle_min = std::min(s.min_angle_min, r.min_angle);
-    s.max_angle_max = std::max(s.max_angle_max, r.max_angle);
-    s.aspect_ratio_max = std::max(s.aspect_ratio_max, r.aspect_ratio);
-    std::size_t b = 0;
-    while (b + 1 < s.oddy_bins.size() && r.oddy >= s.oddy_bins[b + 1]) ++b;
-    ++s.oddy_counts[b];
+    add_extremes(positive, r);
+    add_sums(r.oddy, r.scaled_jacobian);
   }
   // add() in two parts, for faces measured elsewhere: the order-free part (counts, extremes: a
   // NaN never replaces the running extreme, so the halves' extremes merge to the same value) per
